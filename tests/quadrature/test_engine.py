@@ -100,7 +100,84 @@ def test_laguerre_bracket_rule_is_exact_at_the_chosen_degree(d, monkeypatch):
     kw = dict(dimension=d, mass_i=0.3, mass_j=0.7, temperature_i=1.3, temperature_j=0.8,
               alpha=0.6, sigma=1.1, order=4)
     chosen = lag.pair_brackets(**kw)
-    monkeypatch.setattr(lag, "collision_nodes", lambda dim, degree: collision_nodes(dim, degree + 12))
+    chosen_w = lag.pair_brackets(cumulant_weights=True, **kw)
+    monkeypatch.setattr(lag, "_NODE_RULE", lambda dim, degree: collision_nodes(dim, degree + 12))
     richer = lag.pair_brackets(**kw)
-    for a, b in ((chosen.self_, richer.self_), (chosen.partner, richer.partner)):
+    richer_w = lag.pair_brackets(cumulant_weights=True, **kw)
+    pairs = [(chosen.self_, richer.self_), (chosen.partner, richer.partner),
+             (chosen_w.self_w, richer_w.self_w), (chosen_w.partner_w, richer_w.partner_w),
+             (chosen_w.self_, richer.self_)]
+    for a, b in pairs:
         assert np.allclose(a, b, rtol=1e-12, atol=1e-13 * np.abs(b).max())
+
+
+@pytest.mark.parametrize("d", [2, 3, 4])
+def test_paired_nodes_integrate_like_the_full_rule(d):
+    """The reduced node set (joint parity, tight sizes) is exact for the theory's integrands."""
+    from granmix.modified_sonine.tables import TEMPLATES
+    from granmix.quadrature.engine import paired_collision_nodes
+
+    for tpl in TEMPLATES:
+        psi = tpl.integrand()
+        kw = dict(dimension=d, mass_i=0.35, mass_j=0.65, temperature_i=1.2, temperature_j=0.7,
+                  alpha=0.6, sigma=1.3, degree=tpl.velocity_degree)
+        full = collision_integral(psi, **kw)
+        nodes = paired_collision_nodes(d, tpl.velocity_degree)
+        assert nodes.size < collision_nodes(d, tpl.velocity_degree).size
+        import granmix.quadrature.engine as eng
+        orig = eng.collision_nodes
+        try:
+            eng.collision_nodes = paired_collision_nodes
+            reduced = collision_integral(psi, **kw)
+        finally:
+            eng.collision_nodes = orig
+        assert reduced == pytest.approx(full, rel=1e-12, abs=1e-14)
+
+
+@pytest.mark.parametrize("d", [2, 3, 4])
+def test_fast_brackets_equal_the_vector_evaluation(d):
+    """pair_brackets (scalar node arrays, reduced rule) equals the original vector path."""
+    import granmix.quadrature.laguerre as lag
+
+    rng = np.random.default_rng(d)
+    for order in range(1, 6):
+        kw = dict(dimension=d, mass_i=rng.uniform(0.1, 0.9), temperature_i=rng.uniform(0.3, 3),
+                  temperature_j=rng.uniform(0.3, 3), alpha=rng.uniform(0.2, 1), sigma=1.2,
+                  order=order)
+        kw["mass_j"] = 1 - kw["mass_i"]
+        fast, ref = lag.pair_brackets(**kw), lag.pair_brackets_reference(**kw)
+        for a, b in ((fast.self_, ref.self_), (fast.partner, ref.partner)):
+            assert np.allclose(a, b, rtol=1e-12, atol=1e-13 * np.abs(b).max())
+
+
+def test_cumulant_weighted_brackets_against_direct_engine_calls():
+    """self_w, partner_w are the brackets with S2(c_1^2) / S2(c_2^2) in the integrand."""
+    import granmix.quadrature.laguerre as lag
+
+    d, order = 3, 3
+    kw = dict(mass_i=0.3, mass_j=0.7, temperature_i=1.3, temperature_j=0.8, alpha=0.6,
+              sigma=1.1)
+    br = lag.pair_brackets(dimension=d, order=order, cumulant_weights=True, **kw)
+    a_i, a_j = 0.3 / 2.6, 0.7 / 1.6
+
+    def c2(v, a):
+        return a * np.einsum("ij,ij->i", v, v)
+
+    def xi(v, a, k):
+        return lag.laguerre_values(c2(v, a), order, d / 2)[k][:, None] * v
+
+    for l in range(order):
+        for k in range(order):
+            for p, (wfun) in enumerate((lambda v1, v2: lag.sonine_s2(c2(v1, a_i), d),
+                                        lambda v1, v2: lag.sonine_s2(c2(v2, a_j), d))):
+                def self_int(v1, v2, v1pp, v2pp):
+                    change = xi(v1pp, a_i, l) - xi(v1, a_i, l)
+                    return wfun(v1, v2) * np.einsum("ij,ij->i", xi(v1, a_i, k), change)
+
+                def partner_int(v1, v2, v1pp, v2pp):
+                    change = xi(v1pp, a_i, l) - xi(v1, a_i, l)
+                    return wfun(v1, v2) * np.einsum("ij,ij->i", xi(v2, a_j, k), change)
+
+                for fn, got in ((self_int, br.self_w[p][l, k]), (partner_int, br.partner_w[p][l, k])):
+                    exact = collision_integral(fn, dimension=d, degree=4 * order + 2, **kw)
+                    assert got == pytest.approx(exact, rel=1e-11, abs=1e-13)

@@ -62,7 +62,8 @@ from typing import Callable
 import numpy as np
 from scipy.special import roots_genlaguerre, roots_hermite, roots_sh_jacobi
 
-__all__ = ["CollisionNodes", "collision_nodes", "collision_integral", "sphere_area"]
+__all__ = ["CollisionNodes", "collision_nodes", "paired_collision_nodes", "collision_integral",
+           "sphere_area"]
 
 
 def sphere_area(dimension: int) -> float:
@@ -166,6 +167,80 @@ def collision_nodes(dimension: int, degree: int = 8) -> CollisionNodes:
         dimension=d,
         G=G,
         g=gg.ravel(),
+        u=u,
+        s=np.sqrt(np.clip(1.0 - u * u, 0.0, None)),
+        weight=W.ravel(),
+    )
+    for arr in (nodes.G, nodes.g, nodes.u, nodes.s, nodes.weight):
+        arr.setflags(write=False)
+    return nodes
+
+
+@lru_cache(maxsize=64)
+def paired_collision_nodes(dimension: int, degree: int) -> CollisionNodes:
+    r"""A smaller node set, exact for the same integrands as :func:`collision_nodes`.
+
+    Two reductions, both exact for polynomial integrands of degree <= ``degree`` built from
+    dot products of the velocities (every integrand of the theory):
+
+    * *Joint parity.* Every vector of the integral is a combination of **G**, g **e**_1 and
+      (sigma-hat . g) sigma-hat = g u (u **e**_1 + s **e**_2), so the reflection
+      (G_1, g, u) -> (-G_1, -g, -u) (G_2, r, s fixed) reflects all of them along **e**_1
+      and leaves every dot product unchanged. The signed even/odd rules give the node -x the
+      weight +w(x) (even rule) or -w(x) (odd rule), and the Hermite rule in G_1 is symmetric,
+      so the pair {(G_1, g, u), (-G_1, -g, -u)} contributes w_g w_u (1 + s_g s_u) P: nodes
+      pairing an even g-rule with an odd u-rule (or vice versa) cancel, the others count twice.
+      Only g > 0 and those (g, u) combinations are kept: 4x fewer nodes.
+    * *Tight rule sizes.* In t = g^2, t = |G_perp|^2 and t = u^2 the integrand has degree
+      <= degree/2 (each dot product carries at most two powers of u; s enters as s^2 = 1 - u^2),
+      so (degree//4 + 1)-point Gauss rules are exact there (:func:`collision_nodes` keeps one or
+      two spare points).
+
+    Exactness against the richer rules of :func:`collision_nodes` is tested
+    (tests/quadrature/test_engine.py).
+    """
+    d = int(dimension)
+    if d < 2:
+        raise ValueError(f"dimension must be an integer >= 2, got {dimension!r}")
+    if degree < 0:
+        raise ValueError(f"degree must be >= 0, got {degree!r}")
+    n_h = degree // 2 + 1
+    n = degree // 4 + 1
+    xh, wh = roots_hermite(n_h)
+    wh = wh / sqrt(pi)
+    # positive g nodes of the even (t^{(d-1)/2} e^{-t}) and odd (t^{d/2} e^{-t}) parts
+    te, we = roots_genlaguerre(n, (d - 1) / 2)
+    to, wo = roots_genlaguerre(n, d / 2)
+    g_even, wg_even = np.sqrt(te), we / 4
+    g_odd, wg_odd = np.sqrt(to), wo / (4 * np.sqrt(to))
+    # signed u nodes of the even and odd parts (weights of -u: +w even, -w odd)
+    beta = (d - 3) / 2
+    ue_t, wue = roots_sh_jacobi(n, beta + 1.0, 1.0)
+    uo_t, wuo = roots_sh_jacobi(n, beta + 1.5, 1.5)
+    ue, uo = np.sqrt(ue_t), np.sqrt(uo_t)
+    u_even = np.concatenate([ue, -ue])
+    wu_even = np.concatenate([wue / 4, wue / 4])
+    u_odd = np.concatenate([uo, -uo])
+    wu_odd = np.concatenate([wuo / (4 * uo), -wuo / (4 * uo)])
+    # (g, u) pairs of equal parity, weight doubled for the reflected partner
+    gu_g = np.concatenate([np.repeat(g_even, u_even.size), np.repeat(g_odd, u_odd.size)])
+    gu_u = np.concatenate([np.tile(u_even, g_even.size), np.tile(u_odd, g_odd.size)])
+    gu_w = 2.0 * np.concatenate([np.outer(wg_even, wu_even).ravel(),
+                                 np.outer(wg_odd, wu_odd).ravel()])
+    if d == 2:
+        r_nodes, r_w = np.zeros(1), np.ones(1)
+    else:
+        tr, wr = roots_genlaguerre(n, (d - 4) / 2)
+        r_nodes, r_w = np.sqrt(tr), wr * sphere_area(d - 2) / 2 / pi ** ((d - 2) / 2)
+    const = sphere_area(d) / pi ** (d / 2) * sphere_area(d - 1)
+    G1, G2, R, K = np.meshgrid(xh, xh, r_nodes, np.arange(gu_w.size), indexing="ij")
+    W = (wh[:, None, None, None] * wh[None, :, None, None] * r_w[None, None, :, None]
+         * gu_w[None, None, None, :] * const)
+    u = gu_u[K.ravel()]
+    nodes = CollisionNodes(
+        dimension=d,
+        G=np.stack([G1.ravel(), G2.ravel(), R.ravel()], axis=-1),
+        g=gu_g[K.ravel()],
         u=u,
         s=np.sqrt(np.clip(1.0 - u * u, 0.0, None)),
         weight=W.ravel(),
