@@ -214,6 +214,10 @@ class CumulantHCS:
     d_x1_gamma_1: np.ndarray
     d_zeta_star: np.ndarray
     maxwellian_temperature_ratio: np.ndarray
+    d_gamma_1: np.ndarray
+    d_gamma_2: np.ndarray
+    d_a2_1: np.ndarray
+    d_a2_2: np.ndarray
 
     def as_dict(self) -> dict[str, np.ndarray]:
         return {f.name: getattr(self, f.name) for f in fields(self)}
@@ -271,9 +275,10 @@ def hcs_with_cumulants(mixture: Mixture) -> CumulantHCS:
         dlog = -f_x / f_l
         xc = x1 + 1j * _H
         lc = log_g + 1j * _H * dlog
-        _, _, zc, _ = _solve_cumulants(g, xc, lc)
+        a21c, a22c, zc, _ = _solve_cumulants(g, xc, lc)
         gc = np.exp(lc)
         g1c = gc / (1.0 + xc * (gc - 1.0))
+        g2c = 1.0 / (1.0 + xc * (gc - 1.0))
         gam = np.exp(log_g)
         den = 1.0 + x1 * (gam - 1.0)
         out["temperature_ratio"][idx] = gam
@@ -285,4 +290,8 @@ def hcs_with_cumulants(mixture: Mixture) -> CumulantHCS:
         out["d_x1_gamma_1"][idx] = (xc * g1c).imag / _H
         out["d_zeta_star"][idx] = zc.imag / _H
         out["maxwellian_temperature_ratio"][idx] = gamma_m[idx]
+        out["d_gamma_1"][idx] = g1c.imag / _H
+        out["d_gamma_2"][idx] = g2c.imag / _H
+        out["d_a2_1"][idx] = np.imag(a21c) / _H
+        out["d_a2_2"][idx] = np.imag(a22c) / _H
     return CumulantHCS(**{k: v.reshape(shape) for k, v in out.items()})

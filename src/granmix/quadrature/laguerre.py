@@ -52,8 +52,8 @@ import numpy as np
 
 from .engine import collision_nodes, paired_collision_nodes
 
-__all__ = ["laguerre_values", "basis_norms", "sonine_s2", "PairBrackets", "pair_brackets",
-           "pair_brackets_reference"]
+__all__ = ["laguerre_values", "basis_norms", "sonine_s2", "RadialRule", "radial_rule",
+           "PairBrackets", "pair_brackets", "pair_brackets_reference"]
 
 
 def laguerre_values(x: np.ndarray, order: int, alpha: float) -> np.ndarray:
@@ -79,6 +79,49 @@ def basis_norms(order: int, dimension: int, mass: float, temperature: float) -> 
     a = dimension / 2
     return np.array([2 * temperature / mass * exp(lgamma(k + a + 1) - lgamma(k + 1) - lgamma(a))
                      for k in range(order)])
+
+
+@dataclass(frozen=True)
+class RadialRule:
+    r"""Exact single-particle moments of the Sonine basis: Gauss-Laguerre in x = c^2 = mV^2/2T.
+
+    For an isotropic polynomial factor q(x),
+
+    .. math:: \int d\mathbf V\,F(\mathbf V)\,V^2 L_l^{(d/2)}(x)\,q(x)
+              = \frac{2T}{m}\,\frac{1}{\Gamma(d/2)}\int_0^\infty x^{d/2}e^{-x}L_l(x)q(x)\,dx
+
+    (F the unit-density Maxwellian at T). ``x``, ``weight`` (including 1/Gamma(d/2)) and the
+    basis values ``L`` (order x n) are exact for ``deg(L_l L_k q) <= 2n - 1``;
+    :meth:`project` gives the vector over l of the integral without the factor 2T/m, and
+    :meth:`gram` the matrix with L_l L_k q.
+    """
+
+    order: int
+    dimension: int
+    x: np.ndarray
+    weight: np.ndarray
+    L: np.ndarray
+
+    def project(self, q) -> np.ndarray:
+        return (self.L * self.weight) @ np.broadcast_to(q, self.x.shape)
+
+    def gram(self, q=1.0) -> np.ndarray:
+        return (self.L * (self.weight * np.broadcast_to(q, self.x.shape))) @ self.L.T
+
+
+@lru_cache(maxsize=64)
+def radial_rule(order: int, dimension: int, extra_degree: int = 4) -> RadialRule:
+    """:class:`RadialRule` exact for factors q of degree <= ``extra_degree`` in x."""
+    from scipy.special import roots_genlaguerre
+
+    a = dimension / 2
+    n = order + (extra_degree + 1) // 2 + 1
+    x, w = roots_genlaguerre(n, a)
+    w = w / exp(lgamma(a))
+    L = laguerre_values(x, order, a)
+    for arr in (x, w, L):
+        arr.setflags(write=False)
+    return RadialRule(order, dimension, x, w, L)
 
 
 @dataclass(frozen=True)

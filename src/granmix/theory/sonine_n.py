@@ -29,20 +29,24 @@ from __future__ import annotations
 
 import warnings
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
 from ..mixture import Mixture
 from ..quadrature.brackets import nu_0, pair_geometry
-from ..quadrature.laguerre import basis_norms, pair_brackets
+from ..quadrature.laguerre import pair_brackets, radial_rule, sonine_s2
 from .hcs import homogeneous_cooling_state
 
-__all__ = ["SonineOrderN", "sonine_solution", "MAX_CONDITION"]
+__all__ = ["SonineOrderN", "sonine_solution", "MAX_CONDITION", "REFERENCES"]
 
 #: systems whose (symmetrically normalized) condition number exceeds this are refused
 MAX_CONDITION = 1e10
 
 _S = {"A": 0.5, "B": -0.5, "C": -0.5}
+
+#: reference distributions f_i^(0) of the expansion (keyword ``reference`` of sonine_solution)
+REFERENCES = ("maxwellian", "hcs_cumulants")
 
 
 @dataclass(frozen=True)
@@ -52,7 +56,9 @@ class SonineOrderN:
     ``amplitudes`` has shape (*mixture.shape, 3, 2N-1): for each family (A, B, C) the unknowns
     [w, x_1 a_{1,1..N-1}*, x_2 a_{2,1..N-1}*] in the Laguerre basis. ``condition`` is the
     larger condition number of the two normalized diagonal blocks; ``flags`` as in
-    :data:`granmix.theory.diffusion.FLAG_MEANINGS`.
+    :data:`granmix.theory.diffusion.FLAG_MEANINGS`. ``reference``: ``"maxwellian"`` or
+    ``"hcs_cumulants"`` (the reference distributions f_i^(0) of the expansion, see
+    :func:`sonine_solution`).
     """
 
     mixture: Mixture
@@ -64,89 +70,194 @@ class SonineOrderN:
     amplitudes: np.ndarray
     condition: np.ndarray
     flags: np.ndarray
+    reference: str = "maxwellian"
 
 
-def _point_system(mix: Mixture, hcs, order: int):
-    """Assemble the 3(2N-1) system of one scalar point; returns (M, y, norms)."""
+@dataclass(frozen=True)
+class _State:
+    """HCS data of one point (units n = T = 1): gamma = T_1/T_2, zeta*, d zeta*/dx_1, the
+    x_1-derivatives of gamma_i, the fourth cumulants a_{2,i} and their x_1-derivatives."""
+
+    temperature_ratio: float
+    zeta: float
+    d_zeta: float
+    d_gamma: tuple[float, float]
+    a2: tuple[float, float]
+    d_a2: tuple[float, float]
+
+
+def _states(flat: Mixture, reference: str) -> list[_State]:
+    """Per-point HCS of the chosen reference: eq. (b12)-(b13) (Maxwellian) or the Sonine HCS
+    with fourth cumulants (:func:`granmix.modified_sonine.hcs_with_cumulants`)."""
+    if reference == "maxwellian":
+        h = homogeneous_cooling_state(flat)
+        dg1 = h.d_gamma_1_squared / (2 * h.gamma_1)
+        dg2 = h.d_gamma_2_squared / (2 * h.gamma_2)
+        zero = np.zeros(flat.size)
+        a21 = a22 = da21 = da22 = zero
+    else:
+        from ..modified_sonine.cumulants import hcs_with_cumulants
+
+        h = hcs_with_cumulants(flat)
+        dg1, dg2 = h.d_gamma_1, h.d_gamma_2
+        a21, a22, da21, da22 = h.a2_1, h.a2_2, h.d_a2_1, h.d_a2_2
+    cols = [np.reshape(np.asarray(v, dtype=float), -1) for v in
+            (h.temperature_ratio, h.zeta_star, h.d_zeta_star, dg1, dg2, a21, a22, da21, da22)]
+    return [_State(c[0], c[1], c[2], (c[3], c[4]), (c[5], c[6]), (c[7], c[8]))
+            for c in zip(*(v.tolist() for v in cols))]
+
+
+class _System(NamedTuple):
+    """The reduced order-N system of one point and what it was made of.
+
+    ``M`` X' = ``y`` with X = ``transform`` X' (per family) the unknowns
+    [w, u_{1,k>=1}, u_{2,k>=1}] of each family; ``scale``: sqrt of the Maxwellian norms of the rows (symmetric normalization).
+    ``full_M``, ``full_y``: all 2N Galerkin rows per family (species-2 l = 0 included) in the
+    2N unknowns u_{i,k} per family, and ``P`` the map u = P X (the constraint j_1 = -j_2).
+    """
+
+    M: np.ndarray
+    y: np.ndarray
+    scale: np.ndarray
+    transform: np.ndarray
+    full_M: np.ndarray
+    full_y: np.ndarray
+    P: np.ndarray
+
+
+def _block_diag3(b: np.ndarray) -> np.ndarray:
+    r, c = b.shape
+    out = np.zeros((3 * r, 3 * c))
+    for f in range(3):
+        out[f * r:(f + 1) * r, f * c:(f + 1) * c] = b
+    return out
+
+
+def _point_system(mix: Mixture, state: _State, order: int, reference: str) -> _System:
+    r"""Assemble the order-N Galerkin system of one scalar point (module docstring).
+
+    Every integral is exact quadrature: the collision brackets
+    (:func:`granmix.quadrature.laguerre.pair_brackets`, eqs. 3.9-3.10) and the single-particle
+    moments (:func:`granmix.quadrature.laguerre.radial_rule`) of the Gram matrices
+    :math:`\mathsf G^{(i)}_{lk} = \int \xi_{i,l}\cdot f_i^{(0)}\xi_{i,k}/n_i` and of the
+    sources (3.11)-(3.13). With ``reference="hcs_cumulants"`` every reference distribution is
+    f_i^(0) = f_{i,M}[1 + a_{2,i} S2(c_i^2)] and every integral is linear in a_{2,1}, a_{2,2}
+    (docs/theory.md, "Non-Gaussian reference state").
+    """
     N = order
-    geom = pair_geometry(mix, float(hcs.temperature_ratio))
+    cum = reference == "hcs_cumulants"
+    geom = pair_geometry(mix, state.temperature_ratio)
     d = geom.dimension
-    nu0 = nu_0(geom)
-    x = geom.x
-    g = geom.temperature
-    z = float(hcs.zeta_star)
-    zp = float(hcs.d_zeta_star)
     a = d / 2
-    norms = [basis_norms(N, d, geom.mass[i], g[i]) for i in (0, 1)]
+    nu0 = nu_0(geom)
+    x, g, m = geom.x, geom.temperature, geom.mass
+    z, zp = state.zeta, state.d_zeta
+    a2 = state.a2 if cum else (0.0, 0.0)
+    rule = radial_rule(N, d)
+    X = rule.x
+    s2 = sonine_s2(X, d)
+    s2_minus_slope = s2 - (X - (d + 2) / 2)  # S2 - S2'
+    # Gram matrices (Maxwellian part and full) of each species, at T_i = gamma_i
+    gram_m = [2 * g[i] / m[i] * rule.gram() for i in (0, 1)]
+    gram = [gram_m[i] + (a2[i] * 2 * g[i] / m[i]) * rule.gram(s2) if cum else gram_m[i]
+            for i in (0, 1)]
+    # linearized collision operators (3.9)-(3.10) in the basis: rows l (test), columns k
     L, Mx = [], []
     for i in (0, 1):
         j = 1 - i
-        kw = dict(dimension=d, order=N)
-        same = pair_brackets(mass_i=geom.mass[i], mass_j=geom.mass[i], temperature_i=g[i],
-                             temperature_j=g[i], alpha=geom.alpha[(i, i)],
-                             sigma=geom.sigma[(i, i)], **kw)
-        cross = pair_brackets(mass_i=geom.mass[i], mass_j=geom.mass[j], temperature_i=g[i],
-                              temperature_j=g[j], alpha=geom.alpha[(i, j)],
-                              sigma=geom.sigma[(i, j)], **kw)
-        L.append(-(x[i] * (same.partner + same.self_) + x[j] * cross.self_) / nu0)
-        Mx.append(-x[i] * cross.partner / nu0)
+        kw = dict(dimension=d, order=N, cumulant_weights=cum)
+        same = pair_brackets(mass_i=m[i], mass_j=m[i], temperature_i=g[i], temperature_j=g[i],
+                             alpha=geom.alpha[(i, i)], sigma=geom.sigma[(i, i)], **kw)
+        cross = pair_brackets(mass_i=m[i], mass_j=m[j], temperature_i=g[i], temperature_j=g[j],
+                              alpha=geom.alpha[(i, j)], sigma=geom.sigma[(i, j)], **kw)
+        like = same.partner + same.self_
+        c_self, c_partner = cross.self_, cross.partner
+        if cum:  # J_ii: both particles carry a_{2,i}; J_ij: particle 1 a_{2,i}, particle 2 a_{2,j}
+            like = like + a2[i] * (same.partner_w.sum(axis=0) + same.self_w.sum(axis=0))
+            c_self = c_self + a2[i] * cross.self_w[0] + a2[j] * cross.self_w[1]
+            c_partner = c_partner + a2[i] * cross.partner_w[0] + a2[j] * cross.partner_w[1]
+        L.append(-(x[i] * like + x[j] * c_self) / nu0)
+        Mx.append(-x[i] * c_partner / nu0)
 
-    n_f = 2 * N - 1
-    size = 3 * n_f
-    # column of u_{i,k} within a family block: w carries k = 0 of both species
-    def col(i, k):
-        return None if k == 0 else (k if i == 0 else N - 1 + k)
+    # full system: per family 2N rows (i, l) and 2N unknowns u_{i,k}, index i*N + l
+    n2 = 2 * N
+    ls = np.arange(N)
+    shift = np.eye(N, k=-1)  # (shift @ G)[l] = G[l-1], zero for l = 0
+    full_M = np.zeros((3 * n2, 3 * n2))
+    full_y = np.zeros(3 * n2)
+    rho = x[0] * m[0] + x[1] * m[1]
+    sign = (1.0, -1.0)  # d x_i / d x_1
+    for i in (0, 1):
+        j = 1 - i
+        Gi = gram[i]
+        ri = slice(i * N, (i + 1) * N)
+        rj = slice(j * N, (j + 1) * N)
+        for f, fam in enumerate("ABC"):
+            rows = slice(f * n2 + i * N, f * n2 + (i + 1) * N)
 
-    def coef0(i):  # u_{i,0} = c * w
-        return 1.0 / g[0] if i == 0 else -1.0 / g[1]
+            def block(fam_index, sl):
+                return (rows, slice(fam_index * n2 + sl.start, fam_index * n2 + sl.stop))
 
-    rows = [(0, l) for l in range(N)] + [(1, l) for l in range(1, N)]
-    M = np.zeros((size, size))
-    y = np.zeros(size)
-    # d ln gamma_i/dx_1 from d gamma_i^2/dx_1 = 2 gamma_i d gamma_i/dx_1
-    dlng = np.array([float(hcs.d_gamma_1_squared) / (2 * g[0] ** 2),
-                     float(hcs.d_gamma_2_squared) / (2 * g[1] ** 2)])
-    for fi, fam in enumerate("ABC"):
-        off = fi * n_f
-        for r, (i, l) in enumerate(rows):
-            row = off + r
-            j = 1 - i
-            Nl = norms[i][l]
+            cooling = (_S[fam] + ls)[:, None] * Gi - (ls + a)[:, None] * (shift @ Gi)
+            full_M[block(f, ri)] += L[i] - z * cooling
+            full_M[block(f, rj)] += Mx[i]
+            if fam == "A":  # -zeta*' (p B + T C) of eq. (3.5)
+                full_M[block(1, ri)] += -zp * Gi
+                full_M[block(2, ri)] += -zp * Gi
+            elif fam == "B":  # -2 zeta of (3.6) and T zeta/p C
+                full_M[block(1, ri)] += -2 * z * Gi
+                full_M[block(2, ri)] += -z * Gi
+            else:  # -zeta/2 of (3.7) and -p zeta/(2T) B
+                full_M[block(2, ri)] += -0.5 * z * Gi
+                full_M[block(1, ri)] += 0.5 * z * Gi
+        # sources (3.11)-(3.13), projected on xi_{i,l} (n = T = p = 1)
+        dlng = x[i] * state.d_gamma[i] / g[i]  # x_i d ln gamma_i / d x_1
+        da2 = x[i] * state.d_a2[i] if cum else 0.0
+        a2i = a2[i]
+        pre = 2 * g[i] / m[i]
+        src_a = -pre * rule.project((sign[i] - a * dlng) * (1 + a2i * s2)
+                                    + dlng * X * (1 + a2i * s2_minus_slope) + da2 * s2)
+        src_b = -x[i] * (gram[i][:, 0] - (2 / rho) * rule.project(1 + a2i * s2_minus_slope))
+        src_c = x[i] * pre * rule.project((1 + a) * (1 + a2i * s2)
+                                          - X * (1 + a2i * s2_minus_slope))
+        for f, src in enumerate((src_a, src_b, src_c)):
+            full_y[f * n2 + i * N: f * n2 + (i + 1) * N] = src
 
-            def add(fam_off, sp, k, value):
-                c = col(sp, k)
-                if c is None:
-                    M[row, fam_off] += value * coef0(sp)
-                else:
-                    M[row, fam_off + c] += value
+    # constraint j_1 = -j_2: (m_i/d) sum_k G^(i)_{0k} u_{i,k} = +w (i = 1), -w (i = 2)
+    def constraint_map(G):
+        P = np.zeros((n2, n2 - 1))
+        for i in (0, 1):
+            c0 = m[i] / d * G[i][0, 0]
+            base = 0 if i == 0 else N - 1  # column of u_{i,1} is base + 1
+            P[i * N, 0] = sign[i] / c0
+            for k in range(1, N):
+                P[i * N + k, base + k] = 1.0
+                P[i * N, base + k] = -(m[i] / d) * G[i][0, k] / c0
+        return P
 
-            for k in range(N):
-                add(off, i, k, L[i][l, k])
-                add(off, j, k, Mx[i][l, k])
-            add(off, i, l, -z * (_S[fam] + l) * Nl)
-            if l >= 1:
-                add(off, i, l - 1, z * (l + a) * norms[i][l - 1])
-            if fam == "A":
-                add(1 * n_f, i, l, -zp * Nl)
-                add(2 * n_f, i, l, -zp * Nl)
-            elif fam == "B":
-                add(off, i, l, -2 * z * Nl)
-                add(2 * n_f, i, l, -z * Nl)
-            else:
-                add(off, i, l, -0.5 * z * Nl)
-                add(1 * n_f, i, l, 0.5 * z * Nl)
-            # sources
-            if fam == "A" and i == 0 and l == 0:
-                y[row] = -(d / geom.mass[0]) * float(hcs.d_x1_gamma_1)
-            elif fam == "A" and l == 1:
-                y[row] = dlng[i] * x[i] * (1 + a) * norms[i][0]
-            elif fam == "B" and i == 0 and l == 0:
-                mu = float(mix.mass_ratio)
-                y[row] = -x[0] * (1 - mu / (g[0] * (x[1] + mu * x[0]))) * norms[0][0]
-            elif fam == "C" and l == 1:
-                y[row] = x[i] * norms[i][1]
-    scale = np.array([np.sqrt(norms[i][l]) for (i, l) in rows] * 3)
-    return M, y, scale
+    P1 = constraint_map(gram)
+    keep = np.array([r for r in range(n2) if r != N])  # drop species-2 l = 0 (redundant)
+    P = _block_diag3(P1)
+    rows = np.concatenate([f * n2 + keep for f in range(3)])
+    M = full_M[rows] @ P
+    y = full_y[rows]
+    scale = np.sqrt(np.concatenate([np.diag(gram_m[0]), np.diag(gram_m[1])[1:]] * 3))
+    if cum:
+        # relaxation of the moments: X = Q^{-1} Q_M X', Q = (G P)_rows the retained moments
+        # in terms of X (Q_M: a_2 = 0), so that the stability test below sees M Q^{-1}, as
+        # for the Maxwellian reference (there Q = Q_M and the transform is the identity)
+        def moments(G, Pm):
+            Gb = np.zeros((n2, n2))
+            Gb[:N, :N], Gb[N:, N:] = G[0], G[1]
+            return (Gb @ Pm)[keep]
+
+        Q = moments(gram, P1)
+        QM = moments(gram_m, constraint_map(gram_m))
+        transform = np.linalg.solve(Q, QM)
+        M = M @ _block_diag3(transform)
+    else:
+        transform = np.eye(n2 - 1)
+    return _System(M, y, scale, transform, full_M, full_y, P)
 
 
 def _solve_point(M, y, scale, x1):
@@ -183,7 +294,7 @@ def _solve_point(M, y, scale, x1):
 _END_OFFSET = 1e-4
 
 
-def _lambda_at_the_ends(ends: Mixture, order: int) -> np.ndarray:
+def _lambda_at_the_ends(ends: Mixture, order: int, reference: str) -> np.ndarray:
     """Lambda at x_1 = 0 or 1 by Richardson extrapolation of D'*/(x_1 x_2 D*) from the inside.
 
     f(x) = D'*/(x_1 x_2 D*) is smooth up to the end points (D'* vanishes linearly there), so
@@ -199,13 +310,13 @@ def _lambda_at_the_ends(ends: Mixture, order: int) -> np.ndarray:
                         ends.alpha_22, ends.alpha_12)
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", RuntimeWarning)
-            r = sonine_solution(inner, order)
+            r = sonine_solution(inner, order, reference=reference)
         values.append(r.thermal_diffusion_factor)
     return 2 * values[0] - values[1]
 
 
-def sonine_solution(mixture: Mixture, order: int) -> SonineOrderN:
-    """D*, D_p*, D'* and Lambda in the N-th Sonine approximation (quadrature-assembled).
+def sonine_solution(mixture: Mixture, order: int, *, reference: str = "maxwellian") -> SonineOrderN:
+    r"""D*, D_p*, D'* and Lambda in the N-th Sonine approximation (quadrature-assembled).
 
     Evaluated point by point (each point: 4 pair-bracket matrices by exact quadrature and one
     block-triangular solve). Points are flagged like the closed forms
@@ -214,23 +325,39 @@ def sonine_solution(mixture: Mixture, order: int) -> SonineOrderN:
     block whose normalized condition number exceeds :data:`MAX_CONDITION` is treated as
     unusable in double precision (flag 2, "numerically singular"). Lambda at x_1 = 0 or 1 is
     the limit from the inside, by Richardson extrapolation (:func:`_lambda_at_the_ends`).
+
+    ``reference`` selects the zeroth-order distributions f_i^(0) of eqs. (3.5)-(3.13):
+
+    * ``"maxwellian"`` (default): f_{i,M} of eq. (3.14), gamma and zeta* of eqs. (b12)-(b13),
+      as in the paper; N = 1, 2 are eqs. (3.25)-(3.27) and (a28)-(a31).
+    * ``"hcs_cumulants"``: the HCS distributions with their fourth cumulants,
+      :math:`f_i^{(0)} = f_{i,M}[1 + a_{2,i}S_2(c_i^2)]`, with gamma, zeta*, a_{2,i} (and their
+      x_1-derivatives) from :func:`granmix.modified_sonine.hcs_with_cumulants`; the trial
+      functions become f_i^(0) V L_k, and the collision operators (3.9)-(3.10), the Gram
+      matrices and the sources (3.11)-(3.13) are linearized in a_{2,1}, a_{2,2}
+      (docs/theory.md, "Non-Gaussian reference state"). N = 1 is the modified first Sonine
+      approximation of :func:`granmix.modified_sonine.modified_first_sonine`.
     """
     from .sonine import FLAG_NEGATIVE_D, FLAG_SINGULAR, FLAG_UNSTABLE, FLAG_UNSTABLE_DIFFUSION
 
     if isinstance(order, bool) or not isinstance(order, (int, np.integer)) or order < 1:
         raise ValueError(f"order must be an integer >= 1, got {order!r}")
+    if reference not in REFERENCES:
+        raise ValueError(f"reference must be one of {', '.join(map(repr, REFERENCES))}, "
+                         f"got {reference!r}")
     shape = mixture.shape
     flat = Mixture(*(np.reshape(v, -1) for v in mixture.as_dict().values()))
-    hcs = homogeneous_cooling_state(flat)
+    states = _states(flat, reference)
     n = flat.size
     n_f = 2 * order - 1
     amps = np.full((n, 3, n_f), np.nan)
     cond = np.full(n, np.nan)
     flags = np.zeros(n, dtype=np.int64)
     for p in range(n):
-        h = type(hcs)(**{k: v[p] for k, v in hcs.as_dict().items()})
-        M, y, scale = _point_system(flat[p], h, order)
-        amps[p], cond[p], st_a, st_bc, sing = _solve_point(M, y, scale, float(flat.x_1[p]))
+        sys_ = _point_system(flat[p], states[p], order, reference)
+        scaled, cond[p], st_a, st_bc, sing = _solve_point(sys_.M, sys_.y, sys_.scale,
+                                                          float(flat.x_1[p]))
+        amps[p] = scaled @ sys_.transform.T
         flags[p] = ((0 if st_bc else FLAG_UNSTABLE) | (0 if st_a else FLAG_UNSTABLE_DIFFUSION)
                     | (FLAG_SINGULAR if (sing or cond[p] > MAX_CONDITION) else 0))
     D, Dp, Dq = (-amps[:, f, 0] for f in range(3))
@@ -242,11 +369,12 @@ def sonine_solution(mixture: Mixture, order: int) -> SonineOrderN:
         lam = np.where((x1 > 0) & (x1 < 1), Dq / (x1 * (1 - x1) * D), np.nan)
     ends = np.nonzero((x1 == 0) | (x1 == 1))[0]
     if ends.size:
-        lam[ends] = _lambda_at_the_ends(flat[ends], order)
+        lam[ends] = _lambda_at_the_ends(flat[ends], order, reference)
     if np.any(flags):
-        warnings.warn(f"{int(np.count_nonzero(flags))} point(s) flagged at Sonine order {order} "
-                      "(see FLAG_MEANINGS); affected coefficients are NaN", RuntimeWarning,
+        ref = "" if reference == "maxwellian" else f" (reference {reference})"
+        warnings.warn(f"{int(np.count_nonzero(flags))} point(s) flagged at Sonine order {order}"
+                      f"{ref} (see FLAG_MEANINGS); affected coefficients are NaN", RuntimeWarning,
                       stacklevel=2)
     return SonineOrderN(mixture, int(order), D.reshape(shape), Dp.reshape(shape),
                         Dq.reshape(shape), lam.reshape(shape), amps.reshape(shape + (3, n_f)),
-                        cond.reshape(shape), flags.reshape(shape))
+                        cond.reshape(shape), flags.reshape(shape), reference)
