@@ -91,3 +91,30 @@ def test_higher_sonine_orders_from_the_command_line(capsys):
     assert row["D_star_3"] == pytest.approx(float(sonine_solution(m, 3).D_star), rel=1e-12)
     assert row["D_star_2"] == pytest.approx(float(evaluate_both(m)[1].D_star), rel=1e-12)
     assert main(["coefficients", "--order", "2,2"]) == 2
+
+
+def test_reference_option_of_coefficients(capsys):
+    """--reference hcs-cumulants: every order around the HCS with fourth cumulants; N = 1 is
+    the modified first Sonine approximation; the cumulants and their gamma are reported."""
+    from granmix.modified_sonine import modified_first_sonine
+    from granmix.theory.sonine_n import sonine_solution
+
+    assert main(["coefficients", "--mole-fraction", "0.2", "--mass-ratio", "4", "--alpha", "0.5",
+                 "--order", "1,3", "--reference", "hcs-cumulants", "--format", "json"]) == 0
+    row = json.loads(capsys.readouterr().out)["rows"][0]
+    m = Mixture.create(3, 0.2, 4.0, alpha=0.5)
+    mod = modified_first_sonine(m)
+    assert row["D_star_1"] == pytest.approx(float(mod.D_star), rel=1e-10)
+    assert row["temperature_ratio"] == pytest.approx(float(mod.hcs.temperature_ratio), rel=1e-12)
+    assert row["a2_1"] == pytest.approx(float(mod.hcs.a2_1), rel=1e-12)
+    third = sonine_solution(m, 3, reference="hcs_cumulants")
+    assert row["D_star_3"] == pytest.approx(float(third.D_star), rel=1e-12)
+    # the default reference keeps the documented fields (no a2 columns)
+    assert main(["coefficients", "--reference", "maxwellian", "--format", "json"]) == 0
+    assert set(json.loads(capsys.readouterr().out)["rows"][0]) == set(FIELDS)
+
+
+def test_bad_reference_is_one_line_error(capsys):
+    assert main(["coefficients", "--reference", "gaussian"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("error:") and "--reference" in err and "\n" not in err

@@ -100,3 +100,22 @@ def test_figure_quick_compute_is_finite(monkeypatch):
     import matplotlib.pyplot as plt
 
     plt.close(spec.plot(data))
+
+
+def test_cumulant_reference_table_and_cli(capsys):
+    """convergence_table(reference="hcs_cumulants"): every order from the order-N system;
+    N = 1 is the modified first Sonine approximation."""
+    from granmix.modified_sonine import modified_first_sonine
+    from granmix.theory.sonine_n import sonine_solution
+
+    mix = Mixture.create(3, 0.5, 1.0, 1.0, alpha=0.5)
+    t = convergence_table(mix, orders=(1, 2, 3), reference="hcs_cumulants")
+    assert t.reference == "hcs_cumulants" and np.all(t.flags == 0)
+    assert t.D_star[0] == pytest.approx(float(modified_first_sonine(mix).D_star), rel=1e-10)
+    assert t.D_star[2] == float(sonine_solution(mix, 3, reference="hcs_cumulants").D_star)
+    assert main(["convergence", "--alpha", "0.5", "--max-order", "3", "--reference",
+                 "hcs-cumulants", "--format", "json"]) == 0
+    rows = json.loads(capsys.readouterr().out)["rows"]
+    np.testing.assert_allclose([r["D_star"] for r in rows], t.D_star, rtol=1e-12)
+    assert main(["convergence", "--reference", "cumulants"]) == 2
+    assert capsys.readouterr().err.startswith("error:")

@@ -7,7 +7,9 @@ Output field names of ``coefficients --format json|csv`` are stable (scripts par
 documented in the README:
 ``dimension, mole_fraction, mass_ratio, diameter_ratio, alpha_11, alpha_22, alpha_12,
 temperature_ratio, zeta_star`` and, per Sonine order N in {1, 2},
-``D_star_N, D_p_star_N, D_prime_star_N, Lambda_N, flags_N``.
+``D_star_N, D_p_star_N, D_prime_star_N, Lambda_N, flags_N``; with
+``--reference hcs-cumulants`` also ``a2_1, a2_2`` (the HCS fourth cumulants; temperature_ratio
+and zeta_star are then those of the HCS with cumulants).
 """
 
 from __future__ import annotations
@@ -21,7 +23,8 @@ import click
 import numpy as np
 
 from . import __version__
-from .cli_options import mixture_from_options, mixture_options, write_rows
+from .cli_options import (mixture_from_options, mixture_options, reference_keyword,
+                          reference_option, write_rows)
 from .mixture import ParameterError
 
 __all__ = ["main", "cli"]
@@ -39,11 +42,12 @@ def cli() -> None:
 @click.option("--order", default="both", show_default=True,
               help="Sonine approximation(s): 1, 2, both (= 1,2), or a list of orders N such as "
                    "1,2,3,4 (N >= 3 by exact quadrature, slower: about 0.5 s per point at N = 4)")
+@reference_option
 @click.option("--format", "fmt", type=click.Choice(["table", "json", "csv"]), default="table",
               show_default=True, help="output format")
 @click.option("--output", "-o", type=click.Path(dir_okay=False, writable=True), default=None,
               help="write to this file instead of standard output")
-def coefficients(order: str, fmt: str, output: str | None, **options) -> None:
+def coefficients(order: str, reference: str, fmt: str, output: str | None, **options) -> None:
     """Reduced diffusion coefficients D*, Dp*, D'* and Lambda (eqs. 3.23-3.27, a28-a31, 6.3).
 
     Every mixture option takes one value, a list (0.5,0.7) or a range (0.5:1:6); the grid of
@@ -61,17 +65,27 @@ def coefficients(order: str, fmt: str, output: str | None, **options) -> None:
 
     mix = mixture_from_options(options)
     orders = _parse_orders(order)
+    ref = reference_keyword(reference)
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", RuntimeWarning)
-        hcs = homogeneous_cooling_state(mix)
-        freq = collision_frequencies(mix, hcs.temperature_ratio)
-        results = {o: (diffusion_coefficients(mix, o, hcs=hcs, frequencies=freq) if o <= 2
-                       else sonine_solution(mix, o)) for o in orders}
+        if ref == "maxwellian":
+            hcs = homogeneous_cooling_state(mix)
+            freq = collision_frequencies(mix, hcs.temperature_ratio)
+            results = {o: (diffusion_coefficients(mix, o, hcs=hcs, frequencies=freq) if o <= 2
+                           else sonine_solution(mix, o)) for o in orders}
+        else:  # every order from the quadrature-assembled system (N = 1: modified first Sonine)
+            from .modified_sonine import hcs_with_cumulants
+
+            hcs = hcs_with_cumulants(mix)
+            results = {o: sonine_solution(mix, o, reference=ref) for o in orders}
     for w in caught:
         click.echo(f"warning: {w.message}", err=True)
     cols: dict[str, np.ndarray] = {k: v for k, v in mix.as_dict().items()}
     cols["temperature_ratio"] = hcs.temperature_ratio
     cols["zeta_star"] = hcs.zeta_star
+    if ref != "maxwellian":
+        cols["a2_1"] = hcs.a2_1
+        cols["a2_2"] = hcs.a2_2
     for o, r in results.items():
         cols[f"D_star_{o}"] = r.D_star
         cols[f"D_p_star_{o}"] = r.D_p_star
@@ -84,7 +98,9 @@ def coefficients(order: str, fmt: str, output: str | None, **options) -> None:
     for r in rows:
         for k in ["dimension"] + [f"flags_{o}" for o in orders]:
             r[k] = int(r[k])
-    title = "granmix: reduced diffusion coefficients (first [1] and second [2] Sonine)"
+    title = ("granmix: reduced diffusion coefficients (first [1] and second [2] Sonine)"
+             if ref == "maxwellian" else "granmix: reduced diffusion coefficients, Sonine [N] "
+             "around the HCS reference with fourth cumulants")
     if output:
         _atomic_write(output, lambda s: write_rows(rows, fmt, s, title))
         click.echo(f"wrote {n} row(s) to {output}", err=True)

@@ -17,7 +17,7 @@ from . import __version__
 from .mixture import Mixture, ParameterError, check_range
 
 __all__ = ["parse_values", "mixture_options", "mixture_from_options",
-           "single_mixture_from_options", "write_rows"]
+           "single_mixture_from_options", "reference_option", "reference_keyword", "write_rows"]
 
 
 # ---------------------------------------------------------------------------- parameter parsing
@@ -110,6 +110,22 @@ def mixture_from_options(options: dict) -> Mixture:
                    grids["diameter_ratio"], *alphas)
 
 
+#: --reference values and the keyword of granmix.theory.sonine_n.sonine_solution they select
+_REFERENCES = {"maxwellian": "maxwellian", "hcs-cumulants": "hcs_cumulants"}
+
+reference_option = click.option(
+    "--reference", type=click.Choice(list(_REFERENCES)), default="maxwellian", show_default=True,
+    help="reference distributions of the Sonine expansion: maxwellian (the paper, eq. 3.14) or "
+         "hcs-cumulants (HCS with fourth cumulants, linearized; every order by quadrature, "
+         "N = 1 is the modified first Sonine approximation)")
+
+
+def reference_keyword(value: str) -> str:
+    """The ``reference`` keyword of :func:`granmix.theory.sonine_n.sonine_solution` for a
+    ``--reference`` value."""
+    return _REFERENCES[value]
+
+
 # ---------------------------------------------------------------------------- output formats
 def _jsonable(v):
     if isinstance(v, (str, np.str_)):
@@ -162,6 +178,7 @@ _HEADERS = {
     "zeta_star": "zeta*", "D_star_1": "D*[1]", "D_star_2": "D*[2]", "D_p_star_1": "Dp*[1]",
     "D_p_star_2": "Dp*[2]", "D_prime_star_1": "D'*[1]", "D_prime_star_2": "D'*[2]",
     "Lambda_1": "Lambda[1]", "Lambda_2": "Lambda[2]", "flags_1": "flags[1]", "flags_2": "flags[2]",
+    "a2_1": "a2,1", "a2_2": "a2,2",
 }
 for _n in range(3, 13):
     _HEADERS.update({f"D_star_{_n}": f"D*[{_n}]", f"D_p_star_{_n}": f"Dp*[{_n}]",

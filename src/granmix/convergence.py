@@ -8,6 +8,10 @@ whose N = 1, 2 agree with the closed forms to 1e-10 (docs/theory.md, "Any order 
 :mod:`granmix.theory.sonine_n` for every N (also 1 and 2, where the coefficients themselves
 come from the closed forms). Lambda at x_1 = 0 or 1 is the tracer limit: analytic for N <= 2,
 extrapolated from the inside for N >= 3 (:func:`granmix.theory.sonine_n.sonine_solution`).
+
+With ``reference="hcs_cumulants"`` every order comes from the order-N system around the HCS
+reference with fourth cumulants (N = 1 is the modified first Sonine approximation,
+:func:`granmix.modified_sonine.modified_first_sonine`).
 """
 
 from __future__ import annotations
@@ -40,6 +44,7 @@ class ConvergenceTable:
     thermal_diffusion_factor: np.ndarray
     condition: np.ndarray
     flags: np.ndarray
+    reference: str = "maxwellian"
 
     def ratio(self, name: str) -> np.ndarray:
         """``name`` (``"D_star"``, ``"D_p_star"``, ...) divided by its first-Sonine value."""
@@ -60,10 +65,12 @@ class ConvergenceTable:
                  "flags": int(self.flags[k])} for k, n in enumerate(self.orders)]
 
 
-def convergence_table(mixture: Mixture, orders=range(1, 7)) -> ConvergenceTable:
+def convergence_table(mixture: Mixture, orders=range(1, 7), *,
+                      reference: str = "maxwellian") -> ConvergenceTable:
     """D*, D_p*, D'*, Lambda and the condition number of one mixture point per Sonine order.
 
-    ``mixture`` must hold a single point (size 1); ``orders``: distinct integers >= 1.
+    ``mixture`` must hold a single point (size 1); ``orders``: distinct integers >= 1;
+    ``reference``: as in :func:`granmix.theory.sonine_n.sonine_solution`.
     Warnings of flagged points (RuntimeWarning) pass through.
 
     >>> from granmix import Mixture
@@ -82,16 +89,17 @@ def convergence_table(mixture: Mixture, orders=range(1, 7)) -> ConvergenceTable:
     fields = ("D_star", "D_p_star", "D_prime_star", "thermal_diffusion_factor")
     cols = {f: np.full(len(orders), np.nan) for f in fields + ("condition",)}
     flags = np.zeros(len(orders), dtype=np.int64)
+    closed = reference == "maxwellian"
     for k, n in enumerate(orders):
         with warnings.catch_warnings():
-            if n <= 2:  # only the condition number is taken from the order-N route here
+            if n <= 2 and closed:  # only the condition number is taken from the order-N route
                 warnings.simplefilter("ignore", RuntimeWarning)
-            order_n = sonine_solution(point, n)
-        result = diffusion_coefficients(point, n) if n <= 2 else order_n
+            order_n = sonine_solution(point, n, reference=reference)
+        result = diffusion_coefficients(point, n) if (n <= 2 and closed) else order_n
         for f in fields:
             cols[f][k] = float(np.reshape(getattr(result, f), -1)[0])
         cols["condition"][k] = float(np.reshape(order_n.condition, -1)[0])
         flags[k] = int(np.reshape(result.flags, -1)[0])
     return ConvergenceTable(point, np.array(orders), cols["D_star"], cols["D_p_star"],
                             cols["D_prime_star"], cols["thermal_diffusion_factor"],
-                            cols["condition"], flags)
+                            cols["condition"], flags, reference)

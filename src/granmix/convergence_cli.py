@@ -11,7 +11,8 @@ import warnings
 
 import click
 
-from .cli_options import mixture_options, single_mixture_from_options, write_rows
+from .cli_options import (mixture_options, reference_keyword, reference_option,
+                          single_mixture_from_options, write_rows)
 
 __all__ = ["convergence_command"]
 
@@ -24,14 +25,17 @@ MAX_ORDER = 10
 @click.option("--max-order", default=6, show_default=True, type=click.IntRange(1, MAX_ORDER),
               help="highest Sonine order N (N >= 3 by exact quadrature: ~0.7 s at N = 5, "
                    "~1.7 s at N = 6)")
+@reference_option
 @click.option("--format", "fmt", type=click.Choice(["table", "json", "csv"]), default="table",
               show_default=True, help="output format")
-def convergence_command(max_order: int, fmt: str, **options) -> None:
+def convergence_command(max_order: int, reference: str, fmt: str, **options) -> None:
     """Convergence of the Sonine expansion at one mixture point: one row per order N = 1..max.
 
     N = 1, 2 are the closed forms (eqs. 3.25-3.27, a28-a31), N >= 3 the order-N Galerkin
     solution (docs/theory.md, "Any order N"); D_ratio = D*/D*[1]; condition = normalized
     condition number of the order-N system. Every mixture option takes a single value here.
+    With --reference hcs-cumulants every N is the order-N solution around the HCS with fourth
+    cumulants (N = 1: modified first Sonine approximation).
 
     \b
     Example:
@@ -42,11 +46,13 @@ def convergence_command(max_order: int, fmt: str, **options) -> None:
     mix = single_mixture_from_options(options, "convergence")
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", RuntimeWarning)
-        table = convergence_table(mix, range(1, max_order + 1))
+        table = convergence_table(mix, range(1, max_order + 1),
+                                  reference=reference_keyword(reference))
     for w in caught:
         click.echo(f"warning: {w.message}", err=True)
     p = {k: float(v) for k, v in table.mixture.as_dict().items()}
     title = (f"granmix: Sonine convergence, d={int(p['dimension'])}, x1={p['mole_fraction']:g}, "
              f"m1/m2={p['mass_ratio']:g}, s1/s2={p['diameter_ratio']:g}, "
-             f"a11={p['alpha_11']:g}, a22={p['alpha_22']:g}, a12={p['alpha_12']:g}")
+             f"a11={p['alpha_11']:g}, a22={p['alpha_22']:g}, a12={p['alpha_12']:g}"
+             + ("" if reference == "maxwellian" else ", reference: HCS with fourth cumulants"))
     write_rows(table.to_rows(), fmt, sys.stdout, title)
