@@ -41,7 +41,8 @@ def cli() -> None:
 @mixture_options
 @click.option("--order", default="both", show_default=True,
               help="Sonine approximation(s): 1, 2, both (= 1,2), or a list of orders N such as "
-                   "1,2,3,4 (N >= 3 by exact quadrature, slower: about 0.5 s per point at N = 4)")
+                   "1,2,3,4 (N >= 3 by exact quadrature: about 10 ms per point at N = 4, "
+                   "40 ms with --reference hcs-cumulants)")
 @reference_option
 @click.option("--format", "fmt", type=click.Choice(["table", "json", "csv"]), default="table",
               show_default=True, help="output format")

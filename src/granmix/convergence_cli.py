@@ -16,15 +16,15 @@ from .cli_options import (mixture_options, reference_keyword, reference_option,
 
 __all__ = ["convergence_command"]
 
-#: the order-N systems beyond this are slow (seconds per order) and ill-conditioned
+#: the order-N systems beyond this are slow (node sets grow as N^4) and ill-conditioned
 MAX_ORDER = 10
 
 
 @click.command("convergence")
 @mixture_options(single=True)
 @click.option("--max-order", default=6, show_default=True, type=click.IntRange(1, MAX_ORDER),
-              help="highest Sonine order N (N >= 3 by exact quadrature: ~0.7 s at N = 5, "
-                   "~1.7 s at N = 6)")
+              help="highest Sonine order N (N >= 3 by exact quadrature: ~0.03 s at N = 5, "
+                   "~0.1 s at N = 6; a few times more with --reference hcs-cumulants)")
 @reference_option
 @click.option("--format", "fmt", type=click.Choice(["table", "json", "csv"]), default="table",
               show_default=True, help="output format")

@@ -182,3 +182,21 @@ def test_gram_matrix_of_the_cumulant_reference():
         assert np.allclose(S, S.T, atol=1e-13)
         assert np.allclose(S[0], [0, -norms[1], norms[2], 0, 0], atol=1e-12)
         assert np.allclose(np.triu(S, 3), 0, atol=1e-11)
+
+
+def test_both_trial_weights_converge_to_the_same_limit():
+    """Trial functions f^(0) V L_k (default, linearized: N = 1 is the modified first Sonine)
+    and f_M V L_k (exactly linear in a_2) span the same space as N grows: at N = 6 the two
+    self-diffusion coefficients agree to O(a_2^2) although N = 1 differs by 1.5 %."""
+    mix = Mixture.create(3, 0.5, 1.0, 1.0, alpha=0.5)
+    flat = Mixture(*(np.reshape(v, -1) for v in mix.as_dict().values()))
+    state = sonine_n._states(flat, "hcs_cumulants")[0]
+
+    def d_star(order, trial_weight):
+        s = sonine_n._point_system(mix, state, order, "hcs_cumulants", trial_weight=trial_weight)
+        x, *_ = sonine_n._solve_point(s.M, s.y, s.scale, 0.5)
+        return -x[0, 0]
+
+    a2 = state.a2[0]
+    assert abs(d_star(1, False) / d_star(1, True) - 1) > 0.01
+    assert abs(d_star(6, False) / d_star(6, True) - 1) < 2 * a2**2

@@ -23,6 +23,15 @@ sources -(d/m_1) d(x_1 gamma_1)/dx_1 (A, l = 0), (d ln gamma_i/dx_1) x_i (1 + d/
 collision matrices L_i, M_i come from exact quadrature (:mod:`granmix.quadrature.laguerre`).
 The constraint j_1 = -j_2 ties u_{1,0} = w/gamma_1 and u_{2,0} = -w/gamma_2 with
 w = x_1 gamma_1 a_{1,0}^* = -D* (-D_p*, -D'* for B, C); the species-2 l = 0 row is redundant.
+
+Non-Gaussian reference (``reference="hcs_cumulants"``, docs/theory.md, "Non-Gaussian reference
+state"): f_{i,M} is replaced by f_i^(0) = f_{i,M}[1 + a_{2,i} S2(c_i^2)] in the trial functions
+(as in the modified first Sonine approximation), in the operators (3.9)-(3.10) and in the
+sources (3.11)-(3.13), everything linearized in a_{2,1}, a_{2,2}. The norms N_l become the Gram
+matrix G_lk = int xi_l . f^(0) xi_k / n_i (N_l u_l -> sum_k G_lk u_k in the cooling terms and
+couplings), the constraint reads (m_i/d) sum_k G^(i)_{0k} u_{i,k} = +-w, and the sources get
+the a_2-terms of d f^(0)/dx_1, d f^(0)/dV (also through d a_{2,i}/dx_1); gamma, zeta* and the
+cumulants come from :func:`granmix.modified_sonine.hcs_with_cumulants`.
 """
 
 from __future__ import annotations
@@ -133,7 +142,8 @@ def _block_diag3(b: np.ndarray) -> np.ndarray:
     return out
 
 
-def _point_system(mix: Mixture, state: _State, order: int, reference: str) -> _System:
+def _point_system(mix: Mixture, state: _State, order: int, reference: str, *,
+                  trial_weight: bool = True) -> _System:
     r"""Assemble the order-N Galerkin system of one scalar point (module docstring).
 
     Every integral is exact quadrature: the collision brackets
@@ -143,6 +153,10 @@ def _point_system(mix: Mixture, state: _State, order: int, reference: str) -> _S
     sources (3.11)-(3.13). With ``reference="hcs_cumulants"`` every reference distribution is
     f_i^(0) = f_{i,M}[1 + a_{2,i} S2(c_i^2)] and every integral is linear in a_{2,1}, a_{2,2}
     (docs/theory.md, "Non-Gaussian reference state").
+
+    ``trial_weight=False`` (cumulant reference only; a check, not a public option) keeps the
+    Maxwellian weight of the trial functions, f_{i,M} V L_k, so that a_{2,i} enters only
+    through the reference distributions and everything is exactly linear in the cumulants.
     """
     N = order
     cum = reference == "hcs_cumulants"
@@ -159,8 +173,9 @@ def _point_system(mix: Mixture, state: _State, order: int, reference: str) -> _S
     s2_minus_slope = s2 - (X - (d + 2) / 2)  # S2 - S2'
     # Gram matrices (Maxwellian part and full) of each species, at T_i = gamma_i
     gram_m = [2 * g[i] / m[i] * rule.gram() for i in (0, 1)]
-    gram = [gram_m[i] + (a2[i] * 2 * g[i] / m[i]) * rule.gram(s2) if cum else gram_m[i]
-            for i in (0, 1)]
+    gram_f0 = [gram_m[i] + (a2[i] * 2 * g[i] / m[i]) * rule.gram(s2) if cum else gram_m[i]
+               for i in (0, 1)]  # int xi_l . f^(0) xi_k / n_i
+    gram = gram_f0 if trial_weight else gram_m  # the same with the trial functions' weight
     # linearized collision operators (3.9)-(3.10) in the basis: rows l (test), columns k
     L, Mx = [], []
     for i in (0, 1):
@@ -172,10 +187,15 @@ def _point_system(mix: Mixture, state: _State, order: int, reference: str) -> _S
                               alpha=geom.alpha[(i, j)], sigma=geom.sigma[(i, j)], **kw)
         like = same.partner + same.self_
         c_self, c_partner = cross.self_, cross.partner
-        if cum:  # J_ii: both particles carry a_{2,i}; J_ij: particle 1 a_{2,i}, particle 2 a_{2,j}
+        if cum and trial_weight:
+            # J_ii: both particles carry a_{2,i}; J_ij: particle 1 a_{2,i}, particle 2 a_{2,j}
             like = like + a2[i] * (same.partner_w.sum(axis=0) + same.self_w.sum(axis=0))
             c_self = c_self + a2[i] * cross.self_w[0] + a2[j] * cross.self_w[1]
             c_partner = c_partner + a2[i] * cross.partner_w[0] + a2[j] * cross.partner_w[1]
+        elif cum:  # only the reference distribution (the partner of the trial) carries a_2
+            like = like + a2[i] * (same.partner_w[0] + same.self_w[1])
+            c_self = c_self + a2[j] * cross.self_w[1]
+            c_partner = c_partner + a2[i] * cross.partner_w[0]
         L.append(-(x[i] * like + x[j] * c_self) / nu0)
         Mx.append(-x[i] * c_partner / nu0)
 
@@ -217,7 +237,7 @@ def _point_system(mix: Mixture, state: _State, order: int, reference: str) -> _S
         pre = 2 * g[i] / m[i]
         src_a = -pre * rule.project((sign[i] - a * dlng) * (1 + a2i * s2)
                                     + dlng * X * (1 + a2i * s2_minus_slope) + da2 * s2)
-        src_b = -x[i] * (gram[i][:, 0] - (2 / rho) * rule.project(1 + a2i * s2_minus_slope))
+        src_b = -x[i] * (gram_f0[i][:, 0] - (2 / rho) * rule.project(1 + a2i * s2_minus_slope))
         src_c = x[i] * pre * rule.project((1 + a) * (1 + a2i * s2)
                                           - X * (1 + a2i * s2_minus_slope))
         for f, src in enumerate((src_a, src_b, src_c)):
@@ -242,7 +262,7 @@ def _point_system(mix: Mixture, state: _State, order: int, reference: str) -> _S
     M = full_M[rows] @ P
     y = full_y[rows]
     scale = np.sqrt(np.concatenate([np.diag(gram_m[0]), np.diag(gram_m[1])[1:]] * 3))
-    if cum:
+    if cum and trial_weight:
         # relaxation of the moments: X = Q^{-1} Q_M X', Q = (G P)_rows the retained moments
         # in terms of X (Q_M: a_2 = 0), so that the stability test below sees M Q^{-1}, as
         # for the Maxwellian reference (there Q = Q_M and the transform is the identity)
