@@ -4,8 +4,9 @@ Prints, for each N, the time to assemble the collision-bracket matrices of one p
 (the four pairs (1,1), (1,2), (2,2), (2,1); best of several runs after a warm-up) by the current
 :func:`granmix.quadrature.laguerre.pair_brackets` and, measured in the same run, by the original
 vector-valued evaluation :func:`granmix.quadrature.laguerre.pair_brackets_reference` ("before"),
-and the points/s of the whole order-N evaluation (HCS + brackets + solve), plus, for
-comparison, the closed-form rate at N = 1, 2.
+and the points/s of the whole order-N evaluation (HCS + brackets + solve) with the Maxwellian
+and with the cumulant reference (``reference="hcs_cumulants"``, after its HCS tables are built),
+plus, for comparison, the closed-form rate at N = 1, 2.
 
     python benchmarks/orders.py [--max-order 6] [--points 4]
 """
@@ -19,6 +20,7 @@ import warnings
 import numpy as np
 
 from granmix import Mixture, diffusion_coefficients
+from granmix.modified_sonine import hcs_with_cumulants
 from granmix.quadrature.brackets import pair_geometry
 from granmix.quadrature.laguerre import pair_brackets, pair_brackets_reference
 from granmix.theory.hcs import temperature_ratio
@@ -58,6 +60,7 @@ def main() -> None:
                   10 ** rng.uniform(-0.3, 0.3, n), rng.uniform(0.6, 1, n), rng.uniform(0.6, 1, n),
                   rng.uniform(0.6, 1, n))
     warnings.simplefilter("ignore", RuntimeWarning)
+    hcs_with_cumulants(mix)  # exact HCS tables, built once per mass ratio and cached (~2 s each)
     for order in range(1, args.max_order + 1):
         sonine_solution(mix[:1], order)  # node sets are built once per degree and cached
         tb = bracket_time(mix[0], order)
@@ -70,8 +73,12 @@ def main() -> None:
         t0 = time.perf_counter()
         sonine_solution(mix, order)
         dt = time.perf_counter() - t0
+        sonine_solution(mix[:1], order, reference="hcs_cumulants")
+        t0 = time.perf_counter()
+        sonine_solution(mix, order, reference="hcs_cumulants")
+        dc = time.perf_counter() - t0
         line = (f"N={order}: brackets of one point {tb * 1e3:7.2f} ms {before}, "
-                f"order-N evaluation {n / dt:8.2f} points/s")
+                f"order-N evaluation {n / dt:8.2f} points/s (cumulant reference {n / dc:7.2f})")
         if order <= 2:
             big = Mixture(*(np.repeat(np.reshape(v, -1), 2500) for v in mix.as_dict().values()))
             t0 = time.perf_counter()
