@@ -2,8 +2,9 @@
 
 1. Compiled kernel: collisions per second per core, d = 3, alpha = 0.5, N = 2e6 particles per
    species (full mixture, x_1 = 0.5, so 4e6 particles), from a Maxwellian start; the same for
-   the previous kernel (``benchmarks/dsmc_previous.py``) in the same run, alternating, and the
-   ratio.
+   the previous kernel (``benchmarks/dsmc_previous.py``, single speed bound) in the same run,
+   alternating, on the same 64-byte aligned rows and on rows that straddle cache lines (the
+   layout before the alignment), and the ratios.
 2. A plain vectorized-numpy DSMC of the same physics (same majorant, acceptance and collision
    rule; candidates processed in batches, pairs sharing a particle deferred), on fewer
    particles, per-collision rate and the ratio.
@@ -35,12 +36,27 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import dsmc_previous  # noqa: E402
 
 
-def kernel_rate(particles: int, reduced_time: float, seed: int = 1, previous: bool = False):
-    """Collisions/s of the current kernel (or of the previous one, ``previous=True``)."""
+def _misaligned_copy(P: np.ndarray) -> np.ndarray:
+    """A copy of P whose rows straddle two cache lines (numpy's 16-byte alignment)."""
+    buf = np.zeros(P.size + 8)
+    start = ((16 - buf.ctypes.data) % 64) // 8
+    out = buf[start:start + P.size].reshape(P.shape)
+    out[:] = P
+    assert out.ctypes.data % 64 == 16
+    return out
+
+
+def kernel_rate(particles: int, reduced_time: float, seed: int = 1, previous: bool = False,
+                aligned: bool = True):
+    """Collisions/s of the current kernel (or of the previous one, ``previous=True``);
+    ``aligned=False`` runs on rows that straddle cache lines (the layout before 64-byte
+    alignment)."""
     mix = Mixture.create(3, 0.5, 1.0, 1.0, alpha=0.5)
     rng = np.random.default_rng(seed)
     t0 = time.perf_counter()
     sysm = build_system(RunConfig(mix, particles=particles), rng)
+    if not aligned:
+        sysm.P = _misaligned_copy(sysm.P)
     start_block(sysm)
     setup = time.perf_counter() - t0
     if previous:
@@ -48,7 +64,7 @@ def kernel_rate(particles: int, reduced_time: float, seed: int = 1, previous: bo
             dsmc_previous.collide_until(
                 sysm.P, sysm.d, sysm.off, sysm.masses, sysm.cls_i, sysm.cls_j, sysm.cls_K,
                 sysm.cls_alpha, sysm.cls_update_b, sysm.cls_heat, sysm.vmax, sysm.clock,
-                sysm.s_coeff, s_target, 2**62, rng, sysm.counts)
+                sysm.s_coeff, s_target, 2**62, sysm.rng_state, sysm.counts)
     else:
         def step(s_target):
             advance(sysm, s_target)
@@ -116,7 +132,7 @@ def time_to_half_percent(particles: int, workers: int, target: float = 5e-3):
     blocks = 2
     while True:
         cfg = RunConfig(mix, particles=particles, transient=10.0, blocks=blocks,
-                        block_length=10.0, sample_interval=0.5, seed=123)
+                        block_length=40.0, sample_interval=0.5, seed=123)
         t0 = time.perf_counter()
         res = run_replicas(cfg, list(range(workers)), workers=workers)
         wall = time.perf_counter() - t0
@@ -136,18 +152,23 @@ def main() -> None:
     s_len = 0.2 if args.quick else 1.0
     print(f"load: {os.getloadavg()[0]:.2f} {os.getloadavg()[1]:.2f} (1, 5 min) on "
           f"{os.cpu_count()} cores")
-    runs = {"new": [], "previous": []}
+    variants = {"new": dict(), "previous": dict(previous=True),
+                "previous, unaligned rows": dict(previous=True, aligned=False)}
+    runs = {name: [] for name in variants}
     for _ in range(1 if args.quick else 2):
-        for name in ("previous", "new"):
-            runs[name].append(kernel_rate(N, s_len, previous=(name == "previous")))
+        for name, kw in variants.items():
+            runs[name].append(kernel_rate(N, s_len, **kw))
     for name, res in runs.items():
         for rate, acc, ncoll, dt, setup, nbytes in res:
-            print(f"[1] {name:8s} kernel, d=3, alpha=0.5, N={N:.0e} ({per_species:.0e} per "
+            print(f"[1] {name:24s} kernel, d=3, alpha=0.5, N={N:.0e} ({per_species:.0e} per "
                   f"species): {rate:.3e} collisions/s on one core ({ncoll:.3e} collisions in "
                   f"{dt:.2f} s; {1 / acc:.2f} candidates per collision; set-up {setup:.2f} s)")
     best = {k: max(r[0] for r in v) for k, v in runs.items()}
     rate, nbytes = best["new"], runs["new"][0][5]
-    print(f"[1] ratio new/previous (best of each): {best['new'] / best['previous']:.2f}")
+    print(f"[1] ratio new/previous (best of each, same aligned rows): "
+          f"{best['new'] / best['previous']:.2f}; previous aligned/unaligned: "
+          f"{best['previous'] / best['previous, unaligned rows']:.2f}; new/(previous, "
+          f"unaligned) = {best['new'] / best['previous, unaligned rows']:.2f}")
     np_n = 200_000
     np_rate, np_done, np_dt = numpy_reference_rate(np_n, 300_000 if args.quick else 1_000_000)
     small_rate = kernel_rate(np_n, 2.0)[0]

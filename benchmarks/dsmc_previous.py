@@ -1,24 +1,100 @@
-"""The previous DSMC collision kernel (global speed majorant, numpy Generator draws), kept
-verbatim for the speed comparison in ``benchmarks/dsmc.py`` (not part of the library).
+"""The previous DSMC collision kernel (one global speed majorant per species, counter-based
+draws), kept verbatim for the speed comparison in ``benchmarks/dsmc.py`` (not part of the
+library).
 
-Same particle rows as :mod:`granmix.dsmc._kernels` (it ignores the shell column); the
-majorant of class c is K_c (v^max_i + v^max_j), K_c = k_c x (number of pairs of class c), with
-v^max_i a bound of every speed of species i; candidates are drawn uniformly and accepted with
-probability |g|/(v^max_i + v^max_j).
+Same particle rows as :mod:`granmix.dsmc._kernels` (it ignores column 7, the tier column of
+the current kernel); the majorant of class c is K_c (v^max_i + v^max_j), K_c = k_c x (number
+of pairs of class c), with v^max_i a bound of every speed of species i; candidates are drawn
+uniformly and accepted with probability |g|/(v^max_i + v^max_j).
 """
 
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+from numba import config, njit
 
+ROW = 8
+LOOKAHEAD = 8
 TAU, S, KIN = 0, 1, 2
 
+_M64 = (1 << 64) - 1
+# uint64 constants for counter arithmetic (mixing uint64 and int64 in numba gives float64)
+_ONE, _TWO, _THREE, _FOUR = (np.uint64(v) for v in range(1, 5))
+_LOOK = np.uint64(LOOKAHEAD)
+_U53 = 2.0 ** -53
+_GAMMA_I, _MIX1_I, _MIX2_I = 0x9E3779B97F4A7C15, 0xBF58476D1CE4E5B9, 0x94D049BB133111EB
 
-@njit(cache=True)
-def _impulse(d, g, gg, rng, out):
+if config.DISABLE_JIT:  # plain Python integers (numpy uint64 scalars warn on wrap-around)
+    def _mix(key, n):
+        z = (int(key) + int(n) * _GAMMA_I) & _M64
+        z = ((z ^ (z >> 30)) * _MIX1_I) & _M64
+        z = ((z ^ (z >> 27)) * _MIX2_I) & _M64
+        return z ^ (z >> 31)
+
+    def _uniform(key, n):
+        """Draw n of stream key, uniform on [0, 1)."""
+        return float(_mix(key, n) >> 11) * _U53
+
+    def _uniform_pos(key, n):
+        """Draw n of stream key, uniform on (0, 1]."""
+        return float((_mix(key, n) >> 11) + 1) * _U53
+
+    def _prefetch(P, a):
+        pass
+else:
+    from llvmlite import ir
+    from numba import types
+    from numba.core import cgutils
+    from numba.extending import intrinsic
+
+    _GAMMA = np.uint64(_GAMMA_I)
+    _MIX1 = np.uint64(_MIX1_I)
+    _MIX2 = np.uint64(_MIX2_I)
+    _S30, _S27, _S31, _S11 = np.uint64(30), np.uint64(27), np.uint64(31), np.uint64(11)
+
+    @njit(inline="always")
+    def _mix(key, n):
+        z = key + n * _GAMMA
+        z = (z ^ (z >> _S30)) * _MIX1
+        z = (z ^ (z >> _S27)) * _MIX2
+        return z ^ (z >> _S31)
+
+    @njit(inline="always")
+    def _uniform(key, n):
+        return np.float64(_mix(key, n) >> _S11) * _U53
+
+    @njit(inline="always")
+    def _uniform_pos(key, n):
+        return np.float64((_mix(key, n) >> _S11) + _ONE) * _U53
+
+    @intrinsic
+    def _prefetch(typingctx, arr, row):
+        """Software prefetch of the cache line holding arr[row, 0] (a hint; no effect on results)."""
+        sig = types.void(arr, row)
+
+        def codegen(context, builder, signature, args):
+            aryty, rowty = signature.args
+            ary = context.make_array(aryty)(context, builder, args[0])
+            idx = context.cast(builder, args[1], rowty, types.intp)
+            zero = context.get_constant(types.intp, 0)
+            ptr = cgutils.get_item_pointer(context, builder, aryty, ary, [idx, zero],
+                                           wraparound=False)
+            i8p = ir.IntType(8).as_pointer()
+            i32 = ir.IntType(32)
+            fnty = ir.FunctionType(ir.VoidType(), [i8p, i32, i32, i32])
+            fn = cgutils.get_or_insert_function(builder.module, fnty, "llvm.prefetch.p0i8")
+            builder.call(fn, [builder.bitcast(ptr, i8p), ir.Constant(i32, 0),
+                              ir.Constant(i32, 3), ir.Constant(i32, 1)])
+            return context.get_dummy_value()
+
+        return sig, codegen
+
+
+@njit(cache=True, inline="always")
+def _impulse(d, g, gg, key, n, out):
     """Write J = (sigma.g) sigma into ``out`` for sigma drawn with density ~ (sigma.g)Theta(sigma.g).
 
+    Uses draws n, n+1, ... of stream ``key`` and returns the next unused counter.
     d = 2: sin(theta) = 2u - 1 is the exact inverse CDF of the density cos(theta)/2 on
     (-pi/2, pi/2); sigma = cos(theta) g_hat + sin(theta) g_perp.
     d = 3: Lambert's construction: if n is uniform on the unit sphere, the direction of
@@ -26,7 +102,8 @@ def _impulse(d, g, gg, rng, out):
     Marsaglia's rejection method (two uniforms per try, acceptance pi/4).
     """
     if d == 2:
-        st = 2.0 * rng.random() - 1.0
+        st = 2.0 * _uniform(key, n) - 1.0
+        n += _ONE
         ct = np.sqrt(1.0 - st * st)
         gx = g[0] / gg
         gy = g[1] / gg
@@ -37,8 +114,10 @@ def _impulse(d, g, gg, rng, out):
         out[1] = a * sy
     else:
         while True:
-            x = 2.0 * rng.random() - 1.0
-            y = 2.0 * rng.random() - 1.0
+            x = 2.0 * _uniform(key, n) - 1.0
+            n += _ONE
+            y = 2.0 * _uniform(key, n) - 1.0
+            n += _ONE
             q = x * x + y * y
             if q < 1.0:
                 f = 2.0 * np.sqrt(1.0 - q)
@@ -55,9 +134,10 @@ def _impulse(d, g, gg, rng, out):
         out[0] = a * s0
         out[1] = a * s1
         out[2] = a * s2
+    return n
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _class_weights(cls_i, cls_j, cls_K, vmax, W):
     R = 0.0
     for c in range(W.shape[0]):
@@ -66,9 +146,30 @@ def _class_weights(cls_i, cls_j, cls_K, vmax, W):
     return R
 
 
+@njit(inline="always")
+def _pick(u1, u2, u3, R, W, ncls, cls_i, cls_j, off):
+    """Map the draws (u1, u2, u3) of a candidate to (class, a, b, acceptance uniform)."""
+    x = u1 * R
+    c = 0
+    while c < ncls - 1 and x >= W[c]:
+        x -= W[c]
+        c += 1
+    i = cls_i[c]
+    j = cls_j[c]
+    ni = off[i + 1] - off[i]
+    a = off[i] + int(u2 * ni)
+    if i == j:
+        b = off[i] + int(u3 * (ni - 1))
+        if b >= a:
+            b += 1
+    else:
+        b = off[j] + int(u3 * (off[j + 1] - off[j]))
+    return c, a, b, x / W[c]
+
+
 @njit(cache=True)
 def collide_until(P, d, off, masses, cls_i, cls_j, cls_K, cls_alpha, cls_update_b,
-                  cls_heat, vmax, clock, s_coeff, s_target, max_collisions, rng, counts):
+                  cls_heat, vmax, clock, s_coeff, s_target, max_collisions, rng_state, counts):
     """Run the exact collision process until s reaches ``s_target`` or ``max_collisions`` occur.
 
     Parameters (arrays are modified in place)
@@ -83,12 +184,12 @@ def collide_until(P, d, off, masses, cls_i, cls_j, cls_K, cls_alpha, cls_update_
     cls_heat : (C,) int64, 1 if the class changes ``kin`` (the temperature-defining energy).
     vmax : (nspecies,) float64 speed bounds (raised in place when exceeded).
     clock : [tau, s, kin] (in place).  s_coeff : nu_0 = s_coeff * sqrt(kin).
+    rng_state : uint64 [key1, key2, t, n2] (in place; see the module docstring).
     counts : int64[2] incremented by (collisions, candidates).
 
-    Stopping at ``s_target`` discards the exponential variate that would cross it; by the
-    memorylessness of the exponential this is exact. Stopping after ``max_collisions``
-    consumes no extra variate, so chunking a run this way leaves the random stream unchanged.
-    Returns 1 if ``s_target`` was reached, 0 if it stopped on ``max_collisions``.
+    Stopping at ``s_target`` discards the pending event; by the memorylessness of the process
+    this is exact. Stopping after ``max_collisions`` consumes no extra draw, so chunking a run
+    this way leaves the result unchanged. Returns 1 if ``s_target`` was reached, else 0.
     """
     ncls = cls_i.shape[0]
     W = np.empty(ncls)
@@ -99,38 +200,42 @@ def collide_until(P, d, off, masses, cls_i, cls_j, cls_K, cls_alpha, cls_update_
     s = clock[S]
     kin = clock[KIN]
     s_rate = s_coeff * np.sqrt(kin)
+    key1 = rng_state[0]
+    key2 = rng_state[1]
+    t = rng_state[2]
+    n2 = rng_state[3]
     ncoll = 0
     ncand = 0
     reached = 0
     tcol = 2 * d
+    tt = t
+    for lk in range(LOOKAHEAD):
+        base = tt * _FOUR
+        tt += _ONE
+        _, a, b, _ = _pick(_uniform(key1, base), _uniform(key1, base + _ONE),
+                           _uniform(key1, base + _TWO), R, W, ncls, cls_i, cls_j, off)
+        _prefetch(P, a)
+        _prefetch(P, b)
+    prod = 1.0
+    logsum = 0.0
     while ncoll < max_collisions:
-        e = rng.standard_exponential()
-        ds = s_rate * e / R
-        if s + ds >= s_target:
-            tau += (s_target - s) / s_rate
-            s = s_target
-            reached = 1
-            break
-        s += ds
-        tau += e / R
+        # prefetch the rows of candidate t + LOOKAHEAD (a hint: the mapping is redone below)
+        base = (t + _LOOK) * _FOUR
+        _, a, b, _ = _pick(_uniform(key1, base), _uniform(key1, base + _ONE),
+                           _uniform(key1, base + _TWO), R, W, ncls, cls_i, cls_j, off)
+        _prefetch(P, a)
+        _prefetch(P, b)
+        base = t * _FOUR
+        t += _ONE
         ncand += 1
-        # class choice; the residual of the same uniform is the acceptance uniform
-        x = rng.random() * R
-        c = 0
-        while c < ncls - 1 and x >= W[c]:
-            x -= W[c]
-            c += 1
-        u_acc = x / W[c]
+        c, a, b, u_acc = _pick(_uniform(key1, base), _uniform(key1, base + _ONE),
+                               _uniform(key1, base + _TWO), R, W, ncls, cls_i, cls_j, off)
+        prod *= _uniform_pos(key1, base + _THREE)
+        if prod < 1e-250:
+            logsum += np.log(prod)
+            prod = 1.0
         i = cls_i[c]
         j = cls_j[c]
-        ni = off[i + 1] - off[i]
-        a = off[i] + int(rng.random() * ni)
-        if i == j:
-            b = off[i] + int(rng.random() * (ni - 1))
-            if b >= a:
-                b += 1
-        else:
-            b = off[j] + int(rng.random() * (off[j + 1] - off[j]))
         g2 = 0.0
         for k in range(d):
             g[k] = P[a, k] - P[b, k]
@@ -138,8 +243,20 @@ def collide_until(P, d, off, masses, cls_i, cls_j, cls_K, cls_alpha, cls_update_
         gg = np.sqrt(g2)
         if u_acc * (vmax[i] + vmax[j]) >= gg:
             continue
-        # accepted: collision rule (2.3)
-        _impulse(d, g, gg, rng, J)
+        # accepted: the time since the previous collision is Gamma(#candidates)/R
+        dtau = -(np.log(prod) + logsum) / R
+        prod = 1.0
+        logsum = 0.0
+        ds = s_rate * dtau
+        if s + ds >= s_target:
+            tau += (s_target - s) / s_rate
+            s = s_target
+            reached = 1
+            break
+        s += ds
+        tau += dtau
+        # collision rule (2.3)
+        n2 = _impulse(d, g, gg, key2, n2, J)
         mi = masses[i]
         mj = masses[j]
         one_alpha = 1.0 + cls_alpha[c]
@@ -178,6 +295,10 @@ def collide_until(P, d, off, masses, cls_i, cls_j, cls_K, cls_alpha, cls_update_
     clock[TAU] = tau
     clock[S] = s
     clock[KIN] = kin
+    rng_state[2] = t
+    rng_state[3] = n2
     counts[0] += ncoll
     counts[1] += ncand
     return reached
+
+

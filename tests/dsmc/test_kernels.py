@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from granmix.dsmc import _kernels as K
-from granmix.dsmc.run import advance, sample
+from granmix.dsmc.run import CUT_SIGMAS, advance, particle_rows, sample, speed_cut
 
 from . import slow_reference as ref
 from .conftest import small_system
@@ -18,21 +18,39 @@ def _kernel_args(sysm):
 
 
 @pytest.mark.parametrize("stop", ["collisions", "time"])
-def test_collide_until_matches_slow_reference(dimension, scheme, stop):
-    sysm, rng = small_system(dimension, scheme)
+@pytest.mark.parametrize("cut", [0.0, 0.3, 3.0])
+def test_collide_until_matches_slow_reference(dimension, scheme, stop, cut):
+    """Same draws, same collisions, same numbers, whatever the tier threshold (cut = 0: every
+    particle fast; 3: the production value, a few per cent fast; 0.3: lists that churn, fill
+    up, get compacted and grow; cut in r.m.s. velocity components)."""
+    sysm, rng = small_system(dimension, scheme, particles=60)
     other = copy.deepcopy(sysm)
-    s_target, max_coll = (1e9, 400) if stop == "collisions" else (8.0, 10**9)
-    K.collide_until(sysm.P, *_kernel_args(sysm), sysm.vmax, sysm.clock, sysm.s_coeff,
+    kin0 = sysm.clock[K.KIN]
+    vcut = cut * speed_cut(sysm) / CUT_SIGMAS
+    s_target, max_coll = (1e9, 800) if stop == "collisions" else (8.0, 10**9)
+    K.collide_until(sysm.P, *_kernel_args(sysm), sysm.vmax, vcut, sysm.clock, sysm.s_coeff,
                     s_target, max_coll, sysm.rng_state, sysm.counts)
-    ref.collide_until(other.P, *_kernel_args(other), other.vmax, other.clock, other.s_coeff,
-                      s_target, max_coll, other.rng_state, other.counts)
+    ref.collide_until(other.P, *_kernel_args(other), other.vmax, vcut, other.clock,
+                      other.s_coeff, s_target, max_coll, other.rng_state, other.counts)
     assert sysm.counts[0] > 100
     np.testing.assert_array_equal(sysm.counts, other.counts)
     np.testing.assert_allclose(sysm.P, other.P, rtol=1e-11, atol=1e-12)
-    np.testing.assert_allclose(sysm.clock, other.clock, rtol=1e-11)
+    # kin cools by orders of magnitude: its round-off is relative to the initial energy
+    np.testing.assert_allclose(sysm.clock, other.clock, rtol=1e-11, atol=1e-14 * kin0)
     np.testing.assert_allclose(sysm.vmax, other.vmax, rtol=1e-12)
     # both consumed the same random numbers
     np.testing.assert_array_equal(sysm.rng_state, other.rng_state)
+    # the tier column is exact after the run: fast (>= 0) if and only if |w| > v^cut
+    for i in range(2):
+        rows = slice(sysm.off[i], sysm.off[i + 1])
+        fast = (sysm.P[rows, :dimension] ** 2).sum(1) > vcut[i] ** 2
+        np.testing.assert_array_equal(sysm.P[rows, K.TIER] >= 0, fast)
+
+
+def test_rows_are_cache_line_aligned():
+    for n in (1, 999, 4001):
+        P = particle_rows(n)
+        assert P.shape == (n, K.ROW) and P.ctypes.data % 64 == 0 and not P.any()
 
 
 def test_measure_pass_matches_reference(dimension, scheme):

@@ -61,11 +61,14 @@ def test_cooling_rate_matches_sonine_theory(d, alpha):
 @pytest.mark.parametrize("d", [2, 3])
 @pytest.mark.parametrize("alpha", [0.5, 0.8])
 def test_cumulant_a2_matches_sonine_estimate(d, alpha):
-    """First Sonine a_2 (van Noije & Ernst) is accurate to ~5e-3 for alpha >= 0.5."""
+    """First Sonine a_2 (van Noije & Ernst) is accurate to ~5e-3 in d = 3 and ~1e-2 in d = 2
+    for alpha >= 0.5: it overestimates a_2 of hard disks at alpha = 0.5 (0.0829 against the
+    DSMC value 0.0730 +- 0.0003, 24 pooled runs of this size with two kernels)."""
     h, _ = one_component(d, alpha)
     a2, err = _a2(h)
     assert err < 2e-3
-    assert abs(a2 - sonine_a2_one_component(d, alpha)) < 6e-3 + Z * err
+    accuracy = 1.2e-2 if d == 2 else 6e-3
+    assert abs(a2 - sonine_a2_one_component(d, alpha)) < accuracy + Z * err
     # sign: a_2 > 0 below alpha = 1/sqrt(2), < 0 above
     assert np.sign(a2) == np.sign(1 / np.sqrt(2) - alpha)
 

@@ -4,12 +4,17 @@ Storage layout
 --------------
 All particles live in one C-contiguous ``float64`` array ``P`` of shape ``(N, 8)``: one
 64-byte row (one cache line) per particle, so a candidate pair touches exactly two cache
-lines and an accepted collision touches no other particle data::
+lines and an accepted collision touches no other particle data (but for the rare compaction
+of a fast list)::
 
     P[a, 0:d]      velocity w_a (simulation units, see below)
     P[a, d:2d]     position r_a at the time of its last velocity change (displacement since
                    the start of the current measurement block)
     P[a, 2d]       simulation time tau of that last velocity change
+    P[a, 7]        tier: -1 (slow) or the particle's slot in the fast list (see below)
+
+The rows must start on 64-byte boundaries (``run.particle_rows`` allocates them so); numpy's
+own 16-byte alignment would make every row straddle two cache lines.
 
 Species are stored contiguously: particles ``off[i] <= a < off[i+1]`` belong to species i
 (0-based here; species 1 and 2 of the paper are i = 0, 1).
@@ -32,19 +37,30 @@ Collision process (exact, no time step)
 ---------------------------------------
 The pair (a, b) of species (i, j) collides at rate k_ij |g_ab| (eq. 2.2 integrated over the
 hemisphere sigma.g > 0: the factor beta_d = pi^{(d-1)/2}/Gamma((d+1)/2) is in k_ij). The
-kernel simulates this Markov jump process by thinning a Poisson clock of rate
+kernel simulates this Markov jump process by thinning a Poisson clock whose pair rates
+k_ij (B_a + B_b) bound the true ones, |g| <= |w_a| + |w_b| <= B_a + B_b, with the two-tier
+speed bound
 
-.. math:: R = \sum_c K_c\,(v^{max}_{i_c} + v^{max}_{j_c}),\qquad K_c = k_c P_c ,
+.. math:: B_a = v^{cut}_i + [\,|w_a| > v^{cut}_i\,]\; v^{max}_i ,
 
-with P_c the number of pairs of class c and v^max_i an upper bound of every speed of species
-i (|g| <= |w_a| + |w_b| <= v^max_i + v^max_j, so the majorant is never exceeded; it is raised
-at once when a post-collisional speed exceeds it). Each candidate: class c with probability
-K_c g^max_c / R; a, b uniform in their species; accept with probability |g|/g^max_c (the
-residual of the class-choice uniform is the acceptance uniform). R changes only at accepted
-collisions, so the time to the next *accepted* collision is the sum of Exp(1)/R over the
-candidates since the previous one; it is drawn as -log(prod u)/R, one uniform per candidate
-and one logarithm per collision. Stopping at ``s_target`` discards the pending event
-(memoryless, hence exact).
+v^max_i a bound of every speed of species i (raised at once when a post-collisional speed
+exceeds it) and v^cut_i a threshold of about 3 r.m.s. velocity components (an input: any
+value gives the same process, it only sets the cost). Particles above the threshold
+("fast", a few per cent) are listed per species; the pair majorant summed over the pairs of
+each class c splits into cells that are cheap to sample (:func:`_cell_table`): a slow cell
+(a, b uniform in their species, weight K_c (v^cut_i + v^cut_j), K_c = k_c x number of pairs)
+and fast cells (one end drawn from the F_i slots of a fast list, the other uniform). A
+candidate is a cell chosen with probability proportional to its weight, its two particles,
+and acceptance with probability |g|/(B_a + B_b) (the residual of the cell-choice uniform is
+the acceptance uniform); a candidate on an empty slot of a list, or on a stale one (a
+particle that has slowed down only marks its row; the list is compacted when full), is
+rejected. Each pair is therefore proposed at rate k_ij (B_a + B_b) exactly, and about 3
+candidates are needed per collision against 5.5 with the single bound v^max_i + v^max_j.
+
+The total rate R changes only at accepted collisions, so the time to the next *accepted*
+collision is the sum of Exp(1)/R over the candidates since the previous one; it is drawn as
+-log(prod u)/R, one uniform per candidate and one logarithm per collision. Stopping at
+``s_target`` discards the pending event (memoryless, hence exact).
 
 The impact direction is drawn from the exact density proportional to (sigma.g)
 Theta(sigma.g) (see :func:`_impulse`) and the velocities change by the collision rule (2.3)
@@ -61,14 +77,15 @@ Random numbers and memory-level parallelism
 -------------------------------------------
 Randomness is counter based: draw n of stream ``key`` is SplitMix64(key + n * golden gamma)
 (Steele, Lea & Flood 2014, the generator of Java's SplittableRandom; 53-bit uniforms).
-Candidate t uses draws 4t .. 4t+3 of stream ``key1`` (class and acceptance, a, b, time);
+Candidate t uses draws 4t .. 4t+3 of stream ``key1`` (cell and acceptance, a, b, time);
 impact directions use stream ``key2`` sequentially. The whole state is ``rng_state = [key1,
 key2, t, n2]`` (uint64), so the same seed gives the same numbers, a compiled call and
 ``NUMBA_DISABLE_JIT=1`` agree, and a checkpoint stores four integers. Because candidate t's
 draws are known in advance, the kernel maps candidate t + LOOKAHEAD with the current state
 and prefetches its two rows while it processes candidate t: the independent cache misses
 overlap. The mapping is repeated at processing time with the then current state, so a
-prefetch is only a hint and never changes a result.
+prefetch is only a hint and never changes a result. The cell choice is branch free
+(:func:`_pick`): a mispredicted jump per candidate cost more than the whole mapping.
 """
 
 from __future__ import annotations
@@ -86,6 +103,7 @@ _M64 = (1 << 64) - 1
 # uint64 constants for counter arithmetic (mixing uint64 and int64 in numba gives float64)
 _ONE, _TWO, _THREE, _FOUR = (np.uint64(v) for v in range(1, 5))
 _LOOK = np.uint64(LOOKAHEAD)
+_MASK = np.uint64(LOOKAHEAD - 1)
 _U53 = 2.0 ** -53
 _GAMMA_I, _MIX1_I, _MIX2_I = 0x9E3779B97F4A7C15, 0xBF58476D1CE4E5B9, 0x94D049BB133111EB
 
@@ -202,44 +220,171 @@ def _impulse(d, g, gg, key, n, out):
     return n
 
 
-@njit(cache=True, inline="always")
-def _class_weights(cls_i, cls_j, cls_K, vmax, W):
+TIER = ROW - 1  # column holding the tier: -1 (slow) or the slot in the fast list
+
+
+NCELL = 9  # at most 3 candidate cells per collision class, 3 classes
+
+
+@njit(cache=True)
+def _cell_table(cls_i, cls_j, cls_K, off, vmax, vcut, cap, LOW, CUM, INVW, CI, CJ, CC, CK):
+    """Majorant rates of the candidate cells, as a table for :func:`_pick`; returns R.
+
+    B_a = v^cut_i + [a fast] v^max_i bounds |w_a|, and the majorant of a pair of class c is
+    k_c (B_a + B_b) (|g| <= |w_a| + |w_b|). Summed over the pairs (K_c = k_c x pairs) this
+    gives up to three cells per class:
+
+    * slow (kind 0), weight K_c (v^cut_i + v^cut_j): a and b uniform in their species;
+    * fast-a (kind 1), K_c (F_i/n_i) v^max_i (times 2 for i == j: the cell carries both
+      ends): a from one of the F_i slots of the fast list of species i, b uniform;
+    * fast-b (kind 2, i != j only), K_c (F_j/n_j) v^max_j: b from the fast list of j.
+
+    A candidate on an empty or stale slot is rejected, so each fast particle is proposed at
+    rate k_c v^max_i per partner whatever the occupation of the list: the table changes only
+    when a capacity F_i grows or a bound v^max_i is raised. Cells of zero weight are left
+    out; unused entries have CUM = inf, so the search of :func:`_pick` never selects them
+    (nor passes the last cell through round-off).
+    """
     R = 0.0
-    for c in range(W.shape[0]):
-        W[c] = cls_K[c] * (vmax[cls_i[c]] + vmax[cls_j[c]])
-        R += W[c]
+    m = 0
+    for c in range(cls_i.shape[0]):
+        i = cls_i[c]
+        j = cls_j[c]
+        for kind in range(3):
+            if kind == 0:
+                w = cls_K[c] * (vcut[i] + vcut[j])
+            elif kind == 1:
+                ni = off[i + 1] - off[i]
+                w = cls_K[c] * (cap[i] / ni) * vmax[i] if ni > 0 else 0.0
+                if i == j:
+                    w *= 2.0
+            else:
+                nj = off[j + 1] - off[j]
+                w = cls_K[c] * (cap[j] / nj) * vmax[j] if (nj > 0 and i != j) else 0.0
+            if w > 0.0:
+                LOW[m] = R
+                R += w
+                CUM[m] = R
+                INVW[m] = 1.0 / w
+                CI[m] = i
+                CJ[m] = j
+                CC[m] = c
+                CK[m] = kind
+                m += 1
+    for q in range(max(m - 1, 0), NCELL):  # x = u R < R: the last cell needs no upper end
+        CUM[q] = np.inf
     return R
 
 
 @njit(inline="always")
-def _pick(u1, u2, u3, R, W, ncls, cls_i, cls_j, off):
-    """Map the draws (u1, u2, u3) of a candidate to (class, a, b, acceptance uniform)."""
+def _pick(u1, u2, u3, R, LOW, CUM, INVW, CI, CJ, CK, off, fast, nlist, cap):
+    """Map the draws (u1, u2, u3) of a candidate to (cell, a, b, sa, sb, ok, acceptance u).
+
+    Branch-free (selects instead of jumps: the cell is a random choice the CPU cannot
+    predict). sa (sb) is the fast-list slot a (b) was drawn from, -1 if drawn uniformly from
+    its species; ok = 0 for a slot beyond the end of the list. A slot entry is valid only if
+    the particle's TIER column still holds the slot (checked by the caller, which reads the
+    row anyway).
+    """
     x = u1 * R
-    c = 0
-    while c < ncls - 1 and x >= W[c]:
-        x -= W[c]
-        c += 1
-    i = cls_i[c]
-    j = cls_j[c]
+    k = 0
+    for q in range(NCELL - 1):
+        k += x >= CUM[q]
+    u_acc = min((x - LOW[k]) * INVW[k], 1.0)
+    i = CI[k]
+    j = CJ[k]
+    kind = CK[k]
     ni = off[i + 1] - off[i]
-    a = off[i] + int(u2 * ni)
-    if i == j:
-        b = off[i] + int(u3 * (ni - 1))
-        if b >= a:
-            b += 1
-    else:
-        b = off[j] + int(u3 * (off[j + 1] - off[j]))
-    return c, a, b, x / W[c]
+    nj = off[j + 1] - off[j]
+    # a: uniform in species i, or slot sa of the fast list of i
+    sa = int(u2 * cap[i])
+    af = np.int64(fast[off[i] + min(sa, max(nlist[i] - 1, 0))])
+    a = af if kind == 1 else off[i] + int(u2 * ni)
+    ok_a = sa < nlist[i]
+    sa = sa if kind == 1 else -1
+    # b: uniform among the other particles of i (i == j), uniform in j, or slot sb of j
+    bi = off[i] + int(u3 * (ni - 1))
+    bi += bi >= a
+    sb = int(u3 * cap[j])
+    bf = np.int64(fast[off[j] + min(sb, max(nlist[j] - 1, 0))])
+    ok_b = sb < nlist[j]
+    b = bi if i == j else (bf if kind == 2 else off[j] + int(u3 * nj))
+    sb = sb if kind == 2 else -1
+    ok = (ok_a or kind != 1) and (ok_b or kind != 2)
+    return k, a, b, sa, sb, ok, u_acc
+
+
+@njit(cache=True)
+def build_tiers(P, d, off, vcut, fast, nlist):
+    """Sort every particle into its tier: fast if |w| > v^cut of its species, else slow.
+
+    Fast particles of species i fill ``fast[off[i]:off[i] + nlist[i]]`` in index order and
+    carry their slot in column ``TIER``; slow particles carry -1 there (written only where
+    it changes).
+    """
+    for i in range(off.shape[0] - 1):
+        nf = 0
+        cut2 = vcut[i] * vcut[i]
+        for a in range(off[i], off[i + 1]):
+            w2 = 0.0
+            for k in range(d):
+                w2 += P[a, k] * P[a, k]
+            if w2 > cut2:
+                fast[off[i] + nf] = a
+                P[a, TIER] = nf
+                nf += 1
+            elif P[a, TIER] != -1.0:
+                P[a, TIER] = -1.0
+        nlist[i] = nf
+
+
+@njit(cache=True)
+def _compact(P, off, i, fast, nlist):
+    """Drop the stale entries of the fast list of species i (keeps the order)."""
+    n = 0
+    for q in range(nlist[i]):
+        a = fast[off[i] + q]
+        if P[a, TIER] == q:
+            fast[off[i] + n] = a
+            P[a, TIER] = n
+            n += 1
+    nlist[i] = n
+
+
+@njit(inline="always")
+def _retier(P, a, i, w2, vcut, off, fast, nlist, cap):
+    """Put particle a of species i into the tier of its new speed^2 w2.
+
+    Slow -> fast appends a new entry to the fast list; fast -> slow only marks the row
+    (TIER = -1), which leaves a stale entry behind (never a random write). Returns 1 if the
+    capacity F_i changed (the cell weights change).
+    """
+    if w2 > vcut[i] * vcut[i]:
+        if P[a, TIER] < 0.0:
+            grew = 0
+            if nlist[i] == cap[i]:
+                _compact(P, off, i, fast, nlist)
+                if 4 * nlist[i] > 3 * cap[i]:
+                    cap[i] = min(off[i + 1] - off[i], cap[i] + cap[i] // 2 + 16)
+                    grew = 1
+            fast[off[i] + nlist[i]] = a
+            P[a, TIER] = nlist[i]
+            nlist[i] += 1
+            return grew
+    elif P[a, TIER] >= 0.0:
+        P[a, TIER] = -1.0
+    return 0
 
 
 @njit(cache=True)
 def collide_until(P, d, off, masses, cls_i, cls_j, cls_K, cls_alpha, cls_update_b,
-                  cls_heat, vmax, clock, s_coeff, s_target, max_collisions, rng_state, counts):
+                  cls_heat, vmax, vcut, clock, s_coeff, s_target, max_collisions, rng_state,
+                  counts):
     """Run the exact collision process until s reaches ``s_target`` or ``max_collisions`` occur.
 
     Parameters (arrays are modified in place)
     ----------
-    P : (N, 8) float64, particle rows (see module docstring).
+    P : (N, 8) float64, particle rows (see module docstring), 64-byte aligned.
     d : dimension (2 or 3).  off : (nspecies+1,) int64 species offsets.
     masses : (nspecies,) float64.
     cls_i, cls_j : (C,) int64 species of the two partners of each collision class.
@@ -248,6 +393,8 @@ def collide_until(P, d, off, masses, cls_i, cls_j, cls_K, cls_alpha, cls_update_
     cls_update_b : (C,) int64, 0 in the tracer scheme's (1,2) class (partner b unchanged).
     cls_heat : (C,) int64, 1 if the class changes ``kin`` (the temperature-defining energy).
     vmax : (nspecies,) float64 speed bounds (raised in place when exceeded).
+    vcut : (nspecies,) float64 tier thresholds v^cut_i >= 0. Every value gives the same
+        process; it only sets the number of candidates per collision.
     clock : [tau, s, kin] (in place).  s_coeff : nu_0 = s_coeff * sqrt(kin).
     rng_state : uint64 [key1, key2, t, n2] (in place; see the module docstring).
     counts : int64[2] incremented by (collisions, candidates).
@@ -256,9 +403,21 @@ def collide_until(P, d, off, masses, cls_i, cls_j, cls_K, cls_alpha, cls_update_
     this is exact. Stopping after ``max_collisions`` consumes no extra draw, so chunking a run
     this way leaves the result unchanged. Returns 1 if ``s_target`` was reached, else 0.
     """
-    ncls = cls_i.shape[0]
-    W = np.empty(ncls)
-    R = _class_weights(cls_i, cls_j, cls_K, vmax, W)
+    nsp = off.shape[0] - 1
+    fast = np.zeros(P.shape[0], dtype=np.int32)
+    nlist = np.zeros(nsp, dtype=np.int64)
+    build_tiers(P, d, off, vcut, fast, nlist)
+    cap = np.empty(nsp, dtype=np.int64)
+    for i in range(nsp):
+        cap[i] = min(off[i + 1] - off[i], nlist[i] + nlist[i] // 2 + 16)
+    LOW = np.empty(NCELL)
+    CUM = np.empty(NCELL)
+    INVW = np.empty(NCELL)
+    CI = np.empty(NCELL, dtype=np.int64)
+    CJ = np.empty(NCELL, dtype=np.int64)
+    CC = np.empty(NCELL, dtype=np.int64)
+    CK = np.empty(NCELL, dtype=np.int64)
+    R = _cell_table(cls_i, cls_j, cls_K, off, vmax, vcut, cap, LOW, CUM, INVW, CI, CJ, CC, CK)
     g = np.empty(3)
     J = np.empty(3)
     tau = clock[TAU]
@@ -277,8 +436,9 @@ def collide_until(P, d, off, masses, cls_i, cls_j, cls_K, cls_alpha, cls_update_
     for lk in range(LOOKAHEAD):
         base = tt * _FOUR
         tt += _ONE
-        _, a, b, _ = _pick(_uniform(key1, base), _uniform(key1, base + _ONE),
-                           _uniform(key1, base + _TWO), R, W, ncls, cls_i, cls_j, off)
+        _, a, b, _, _, _, _ = _pick(_uniform(key1, base), _uniform(key1, base + _ONE),
+                                    _uniform(key1, base + _TWO), R, LOW, CUM, INVW, CI, CJ,
+                                    CK, off, fast, nlist, cap)
         _prefetch(P, a)
         _prefetch(P, b)
     prod = 1.0
@@ -286,28 +446,43 @@ def collide_until(P, d, off, masses, cls_i, cls_j, cls_K, cls_alpha, cls_update_
     while ncoll < max_collisions:
         # prefetch the rows of candidate t + LOOKAHEAD (a hint: the mapping is redone below)
         base = (t + _LOOK) * _FOUR
-        _, a, b, _ = _pick(_uniform(key1, base), _uniform(key1, base + _ONE),
-                           _uniform(key1, base + _TWO), R, W, ncls, cls_i, cls_j, off)
+        _, a, b, _, _, _, _ = _pick(_uniform(key1, base), _uniform(key1, base + _ONE),
+                                    _uniform(key1, base + _TWO), R, LOW, CUM, INVW, CI, CJ,
+                                    CK, off, fast, nlist, cap)
         _prefetch(P, a)
         _prefetch(P, b)
         base = t * _FOUR
         t += _ONE
         ncand += 1
-        c, a, b, u_acc = _pick(_uniform(key1, base), _uniform(key1, base + _ONE),
-                               _uniform(key1, base + _TWO), R, W, ncls, cls_i, cls_j, off)
+        cell, a, b, sa, sb, ok, u_acc = _pick(
+            _uniform(key1, base), _uniform(key1, base + _ONE), _uniform(key1, base + _TWO), R,
+            LOW, CUM, INVW, CI, CJ, CK, off, fast, nlist, cap)
         prod *= _uniform_pos(key1, base + _THREE)
         if prod < 1e-250:
             logsum += np.log(prod)
             prod = 1.0
-        i = cls_i[c]
-        j = cls_j[c]
+        if not ok:
+            continue  # slot beyond the end of a fast list
+        c = CC[cell]
+        i = CI[cell]
+        j = CJ[cell]
+        ta = P[a, TIER]
+        tb = P[b, TIER]
+        if (sa >= 0 and ta != sa) or (sb >= 0 and tb != sb):
+            continue  # stale entry of a fast list
+        bound = vcut[i] + vcut[j]
+        if ta >= 0.0:
+            bound += vmax[i]
+        if tb >= 0.0:
+            bound += vmax[j]
         g2 = 0.0
         for k in range(d):
             g[k] = P[a, k] - P[b, k]
             g2 += g[k] * g[k]
-        gg = np.sqrt(g2)
-        if u_acc * (vmax[i] + vmax[j]) >= gg:
+        ub = u_acc * bound
+        if ub * ub >= g2:
             continue
+        gg = np.sqrt(g2)
         # accepted: the time since the previous collision is Gamma(#candidates)/R
         dtau = -(np.log(prod) + logsum) / R
         prod = 1.0
@@ -327,6 +502,7 @@ def collide_until(P, d, off, masses, cls_i, cls_j, cls_K, cls_alpha, cls_update_
         one_alpha = 1.0 + cls_alpha[c]
         fa = one_alpha * mj / (mi + mj)  # mu_ji (1 + alpha_ij)
         fb = one_alpha * mi / (mi + mj)  # mu_ij (1 + alpha_ij)
+        changed = 0
         # stream a to now, then kick
         dta = tau - P[a, tcol]
         wa2 = 0.0
@@ -337,7 +513,8 @@ def collide_until(P, d, off, masses, cls_i, cls_j, cls_K, cls_alpha, cls_update_
         P[a, tcol] = tau
         if wa2 > vmax[i] * vmax[i]:
             vmax[i] = np.sqrt(wa2) * (1.0 + 1e-12)
-            R = _class_weights(cls_i, cls_j, cls_K, vmax, W)
+            changed = 1
+        changed += _retier(P, a, i, wa2, vcut, off, fast, nlist, cap)
         if cls_update_b[c] != 0:
             dtb = tau - P[b, tcol]
             wb2 = 0.0
@@ -348,7 +525,11 @@ def collide_until(P, d, off, masses, cls_i, cls_j, cls_K, cls_alpha, cls_update_
             P[b, tcol] = tau
             if wb2 > vmax[j] * vmax[j]:
                 vmax[j] = np.sqrt(wb2) * (1.0 + 1e-12)
-                R = _class_weights(cls_i, cls_j, cls_K, vmax, W)
+                changed = 1
+            changed += _retier(P, b, j, wb2, vcut, off, fast, nlist, cap)
+        if changed != 0:
+            R = _cell_table(cls_i, cls_j, cls_K, off, vmax, vcut, cap, LOW, CUM, INVW, CI,
+                            CJ, CC, CK)
         if cls_heat[c] != 0:
             # kinetic-energy change (x2): -(1 - alpha^2) m_i m_j/(m_i+m_j) (sigma.g)^2
             a2 = 0.0
