@@ -8,6 +8,11 @@ file in the same folder, then ``os.replace``: a file is either complete or absen
 hashes the physical parameters, the run length, the number of replicas and the seed, so a
 second run is instant and any change of run length computes anew. Replica checkpoints live
 in ``<cache>/dsmc/checkpoints/`` so an interrupted point resumes instead of restarting.
+
+Shipped points: the paper-scale points of ``granmix reproduce`` (39 of them, about an hour on
+2 cores) were computed with this code and are shipped in ``dsmc_reference/`` under the same
+keys, so the default run reads them instead of recomputing; ``--recompute-dsmc`` runs them
+anew (into the cache).
 """
 
 from __future__ import annotations
@@ -22,7 +27,8 @@ from pathlib import Path
 from ..io import atomic_write_json
 
 __all__ = ["DSMCRequest", "DSMCPoint", "run_length", "measure_diffusion",
-           "measure_hcs_cumulants", "describe_run", "CACHE_VERSION"]
+           "measure_hcs_cumulants", "describe_run", "CACHE_VERSION", "SHIPPED_DIR",
+           "use_shipped", "read_shipped"]
 
 #: bump when the meaning of a cached number changes
 CACHE_VERSION = 1
@@ -78,13 +84,19 @@ class DSMCPoint:
 def run_length(quick: bool) -> dict:
     """Run-length fields of :class:`DSMCRequest`: small runs for --quick, paper scale otherwise.
 
-    Paper scale (Sec. 4): N = 2 x 10^6 simulated particles per species.
+    Paper scale (Sec. 4): N = 2 x 10^6 simulated particles per species (in the tracer
+    scheme 2 x 10^6 tracers and 2 x 10^6 gas particles; for self-diffusion all 2 x 10^6
+    particles are tagged, the same number of diffusing particles). Run length: 20 collisions
+    per particle of transient, then 2 blocks of 40/nu_0 on each of 2 replicas. The standard
+    error of D* is then ~0.05 % (about 1/sqrt(N) per block), far below the symbol size and
+    the differences between the Sonine approximations, and 39 points take about an hour on 2
+    cores (``docs/figures.md``).
     """
     if quick:
         return dict(particles=10_000, transient=20.0, blocks=5, block_length=20.0,
                     sample_interval=0.5, replicas=2)
-    return dict(particles=2_000_000, transient=40.0, blocks=20, block_length=40.0,
-                sample_interval=0.5, replicas=4)
+    return dict(particles=2_000_000, transient=20.0, blocks=2, block_length=40.0,
+                sample_interval=0.5, replicas=2)
 
 
 def describe_run(lengths: dict) -> str:
@@ -97,11 +109,19 @@ def _cache_file(cache_dir: Path, req: DSMCRequest) -> Path:
     return Path(cache_dir) / "dsmc" / f"{req.key()}.json"
 
 
-def read_cached(cache_dir: Path | None, req: DSMCRequest) -> DSMCPoint | None:
-    """The cached point of ``req``, or None (also for an unreadable or foreign file)."""
-    if cache_dir is None:
-        return None
-    path = _cache_file(cache_dir, req)
+#: paper-scale points computed by this code and shipped with the package (read only)
+SHIPPED_DIR = Path(__file__).parent / "dsmc_reference"
+_use_shipped = True
+
+
+def use_shipped(enabled: bool) -> None:
+    """Let :func:`measure_diffusion` fall back on the shipped paper-scale points (default)
+    or not (``granmix reproduce --recompute-dsmc``: every point not in the cache is run)."""
+    global _use_shipped
+    _use_shipped = bool(enabled)
+
+
+def _read_point(path: Path, req: DSMCRequest, source: str) -> DSMCPoint | None:
     try:
         payload = json.loads(path.read_text())
     except (OSError, ValueError):
@@ -109,7 +129,20 @@ def read_cached(cache_dir: Path | None, req: DSMCRequest) -> DSMCPoint | None:
     if payload.get("key") != req.key() or payload.get("request") != asdict(req):
         return None
     return DSMCPoint(float(payload["value"]), float(payload["error"]), payload["request"],
-                     float(payload["wall_s"]), "cache")
+                     float(payload["wall_s"]), source)
+
+
+def read_cached(cache_dir: Path | None, req: DSMCRequest) -> DSMCPoint | None:
+    """The cached point of ``req``, or None (also for an unreadable or foreign file)."""
+    if cache_dir is None:
+        return None
+    return _read_point(_cache_file(cache_dir, req), req, "cache")
+
+
+def read_shipped(req: DSMCRequest) -> DSMCPoint | None:
+    """The shipped paper-scale point of ``req`` (same key: parameters, run length, seed and
+    cache version), or None."""
+    return _read_point(SHIPPED_DIR / f"{req.key()}.json", req, "shipped")
 
 
 def _simulate(req: DSMCRequest, checkpoint_dir: Path | None) -> tuple[float, float]:
@@ -136,10 +169,12 @@ def _simulate(req: DSMCRequest, checkpoint_dir: Path | None) -> tuple[float, flo
 
 
 def measure_diffusion(req: DSMCRequest, cache_dir: Path | None = None) -> DSMCPoint:
-    """D* of ``req`` with its error bar: from the cache, else from a DSMC run (then cached).
-
+    """D* of ``req`` with its error bar: from the cache, else from the shipped paper-scale
+    points (unless switched off by :func:`use_shipped`), else from a DSMC run (then cached).
     """
     hit = read_cached(cache_dir, req)
+    if hit is None and _use_shipped:
+        hit = read_shipped(req)
     if hit is not None:
         return hit
     t0 = time.perf_counter()
