@@ -1,5 +1,5 @@
 """The previous DSMC collision kernel (one global speed majorant per species, counter-based
-draws), kept verbatim for the speed comparison in ``benchmarks/dsmc.py`` (not part of the
+draws), kept for the speed comparison in ``benchmarks/dsmc.py`` (not part of the
 library).
 
 Same particle rows as :mod:`granmix.dsmc._kernels` (it ignores column 7, the tier column of
@@ -11,130 +11,12 @@ uniformly and accepted with probability |g|/(v^max_i + v^max_j).
 from __future__ import annotations
 
 import numpy as np
-from numba import config, njit
+from numba import njit
 
-ROW = 8
-LOOKAHEAD = 8
-TAU, S, KIN = 0, 1, 2
-
-_M64 = (1 << 64) - 1
-# uint64 constants for counter arithmetic (mixing uint64 and int64 in numba gives float64)
-_ONE, _TWO, _THREE, _FOUR = (np.uint64(v) for v in range(1, 5))
-_LOOK = np.uint64(LOOKAHEAD)
-_U53 = 2.0 ** -53
-_GAMMA_I, _MIX1_I, _MIX2_I = 0x9E3779B97F4A7C15, 0xBF58476D1CE4E5B9, 0x94D049BB133111EB
-
-if config.DISABLE_JIT:  # plain Python integers (numpy uint64 scalars warn on wrap-around)
-    def _mix(key, n):
-        z = (int(key) + int(n) * _GAMMA_I) & _M64
-        z = ((z ^ (z >> 30)) * _MIX1_I) & _M64
-        z = ((z ^ (z >> 27)) * _MIX2_I) & _M64
-        return z ^ (z >> 31)
-
-    def _uniform(key, n):
-        """Draw n of stream key, uniform on [0, 1)."""
-        return float(_mix(key, n) >> 11) * _U53
-
-    def _uniform_pos(key, n):
-        """Draw n of stream key, uniform on (0, 1]."""
-        return float((_mix(key, n) >> 11) + 1) * _U53
-
-    def _prefetch(P, a):
-        pass
-else:
-    from llvmlite import ir
-    from numba import types
-    from numba.core import cgutils
-    from numba.extending import intrinsic
-
-    _GAMMA = np.uint64(_GAMMA_I)
-    _MIX1 = np.uint64(_MIX1_I)
-    _MIX2 = np.uint64(_MIX2_I)
-    _S30, _S27, _S31, _S11 = np.uint64(30), np.uint64(27), np.uint64(31), np.uint64(11)
-
-    @njit(inline="always")
-    def _mix(key, n):
-        z = key + n * _GAMMA
-        z = (z ^ (z >> _S30)) * _MIX1
-        z = (z ^ (z >> _S27)) * _MIX2
-        return z ^ (z >> _S31)
-
-    @njit(inline="always")
-    def _uniform(key, n):
-        return np.float64(_mix(key, n) >> _S11) * _U53
-
-    @njit(inline="always")
-    def _uniform_pos(key, n):
-        return np.float64((_mix(key, n) >> _S11) + _ONE) * _U53
-
-    @intrinsic
-    def _prefetch(typingctx, arr, row):
-        """Software prefetch of the cache line holding arr[row, 0] (a hint; no effect on results)."""
-        sig = types.void(arr, row)
-
-        def codegen(context, builder, signature, args):
-            aryty, rowty = signature.args
-            ary = context.make_array(aryty)(context, builder, args[0])
-            idx = context.cast(builder, args[1], rowty, types.intp)
-            zero = context.get_constant(types.intp, 0)
-            ptr = cgutils.get_item_pointer(context, builder, aryty, ary, [idx, zero],
-                                           wraparound=False)
-            i8p = ir.IntType(8).as_pointer()
-            i32 = ir.IntType(32)
-            fnty = ir.FunctionType(ir.VoidType(), [i8p, i32, i32, i32])
-            fn = cgutils.get_or_insert_function(builder.module, fnty, "llvm.prefetch.p0i8")
-            builder.call(fn, [builder.bitcast(ptr, i8p), ir.Constant(i32, 0),
-                              ir.Constant(i32, 3), ir.Constant(i32, 1)])
-            return context.get_dummy_value()
-
-        return sig, codegen
-
-
-@njit(cache=True, inline="always")
-def _impulse(d, g, gg, key, n, out):
-    """Write J = (sigma.g) sigma into ``out`` for sigma drawn with density ~ (sigma.g)Theta(sigma.g).
-
-    Uses draws n, n+1, ... of stream ``key`` and returns the next unused counter.
-    d = 2: sin(theta) = 2u - 1 is the exact inverse CDF of the density cos(theta)/2 on
-    (-pi/2, pi/2); sigma = cos(theta) g_hat + sin(theta) g_perp.
-    d = 3: Lambert's construction: if n is uniform on the unit sphere, the direction of
-    g_hat + n has density cos(theta)/pi on the hemisphere around g_hat. n is drawn by
-    Marsaglia's rejection method (two uniforms per try, acceptance pi/4).
-    """
-    if d == 2:
-        st = 2.0 * _uniform(key, n) - 1.0
-        n += _ONE
-        ct = np.sqrt(1.0 - st * st)
-        gx = g[0] / gg
-        gy = g[1] / gg
-        sx = ct * gx - st * gy
-        sy = ct * gy + st * gx
-        a = gg * ct
-        out[0] = a * sx
-        out[1] = a * sy
-    else:
-        while True:
-            x = 2.0 * _uniform(key, n) - 1.0
-            n += _ONE
-            y = 2.0 * _uniform(key, n) - 1.0
-            n += _ONE
-            q = x * x + y * y
-            if q < 1.0:
-                f = 2.0 * np.sqrt(1.0 - q)
-                n0 = f * x
-                n1 = f * y
-                n2 = 1.0 - 2.0 * q
-                s0 = g[0] / gg + n0
-                s1 = g[1] / gg + n1
-                s2 = g[2] / gg + n2
-                ss = s0 * s0 + s1 * s1 + s2 * s2
-                if ss > 1e-300:
-                    break
-        a = (s0 * g[0] + s1 * g[1] + s2 * g[2]) / ss
-        out[0] = a * s0
-        out[1] = a * s1
-        out[2] = a * s2
-    return n
+# the random numbers, the prefetch hint and the impact direction are those of the current
+# kernel (unchanged since); only the pair selection below differs
+from granmix.dsmc._kernels import (_FOUR, _LOOK, _ONE, _THREE, _TWO, KIN, LOOKAHEAD, S, TAU,
+                                   _impulse, _prefetch, _uniform, _uniform_pos)
 
 
 @njit(cache=True, inline="always")

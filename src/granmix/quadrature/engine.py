@@ -161,16 +161,15 @@ def collision_nodes(dimension: int, degree: int = 8) -> CollisionNodes:
         * u_w[None, None, None, None, :]
         * const
     )
-    G = np.stack([G1.ravel(), G2.ravel(), R.ravel()], axis=-1)
-    u = uu.ravel()
-    nodes = CollisionNodes(
-        dimension=d,
-        G=G,
-        g=gg.ravel(),
-        u=u,
-        s=np.sqrt(np.clip(1.0 - u * u, 0.0, None)),
-        weight=W.ravel(),
-    )
+    return _frozen_nodes(d, np.stack([G1.ravel(), G2.ravel(), R.ravel()], axis=-1),
+                         gg.ravel(), uu.ravel(), W.ravel())
+
+
+def _frozen_nodes(d: int, G: np.ndarray, g: np.ndarray, u: np.ndarray,
+                  weight: np.ndarray) -> CollisionNodes:
+    """CollisionNodes with s = sqrt(1 - u^2) and read-only arrays (they are cached)."""
+    nodes = CollisionNodes(dimension=d, G=G, g=g, u=u,
+                           s=np.sqrt(np.clip(1.0 - u * u, 0.0, None)), weight=weight)
     for arr in (nodes.G, nodes.g, nodes.u, nodes.s, nodes.weight):
         arr.setflags(write=False)
     return nodes
@@ -236,18 +235,8 @@ def paired_collision_nodes(dimension: int, degree: int) -> CollisionNodes:
     G1, G2, R, K = np.meshgrid(xh, xh, r_nodes, np.arange(gu_w.size), indexing="ij")
     W = (wh[:, None, None, None] * wh[None, :, None, None] * r_w[None, None, :, None]
          * gu_w[None, None, None, :] * const)
-    u = gu_u[K.ravel()]
-    nodes = CollisionNodes(
-        dimension=d,
-        G=np.stack([G1.ravel(), G2.ravel(), R.ravel()], axis=-1),
-        g=gu_g[K.ravel()],
-        u=u,
-        s=np.sqrt(np.clip(1.0 - u * u, 0.0, None)),
-        weight=W.ravel(),
-    )
-    for arr in (nodes.G, nodes.g, nodes.u, nodes.s, nodes.weight):
-        arr.setflags(write=False)
-    return nodes
+    return _frozen_nodes(d, np.stack([G1.ravel(), G2.ravel(), R.ravel()], axis=-1),
+                         gu_g[K.ravel()], gu_u[K.ravel()], W.ravel())
 
 
 Integrand = Callable[[np.ndarray, np.ndarray, np.ndarray, np.ndarray], np.ndarray]
