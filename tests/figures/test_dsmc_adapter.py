@@ -94,3 +94,47 @@ def test_hcs_cumulants_against_dsmc(tmp_path):
     # linearized Sonine theory overestimates a_2 by ~10-15 % at alpha = 0.5
     for key, theory in (("a2_1", h.a2_1), ("a2_2", h.a2_2)):
         assert abs(r[key][0] / theory - 1) < 0.2
+
+
+def _paper_scale_requests(monkeypatch):
+    """Every DSMC request of a full (paper-scale) `granmix reproduce`, without running it."""
+    import granmix.figures.convergence as convergence
+    from granmix.figures.reproduce import GROUPS
+
+    seen = []
+
+    def record(req, cache_dir=None):
+        seen.append(req)
+        return dp.DSMCPoint(1.0, 0.01, dp.asdict(req), 0.0, "test")
+
+    monkeypatch.setattr(dp, "measure_diffusion", record)
+    monkeypatch.setattr(convergence, "measure_diffusion", record)
+    for name in ("self_diffusion", "tracer", "convergence"):
+        GROUPS[name].compute(False, dsmc_cache=None)
+    return list(dict.fromkeys(seen))
+
+
+def test_every_paper_scale_point_is_shipped(monkeypatch):
+    """The full `granmix reproduce` reads all its DSMC points from the shipped results."""
+    requests = _paper_scale_requests(monkeypatch)
+    assert len(requests) >= 30
+    assert {r.particles for r in requests} == {2_000_000}
+    for req in requests:
+        point = dp.read_shipped(req)
+        assert point is not None, f"no shipped point for {req}"
+        assert point.source == "shipped"
+        assert 0 < point.error < 5e-3 * abs(point.value), point
+
+
+def test_shipped_points_are_used_unless_switched_off(tmp_path):
+    shipped = sorted(dp.SHIPPED_DIR.glob("*.json"))
+    assert shipped
+    payload = json.loads(shipped[0].read_text())
+    req = dp.DSMCRequest(**payload["request"])
+    assert dp.measure_diffusion(req, tmp_path).source == "shipped"
+    dp.use_shipped(False)
+    try:
+        assert dp.read_cached(tmp_path, req) is None  # would run DSMC: not called here
+        assert dp._use_shipped is False
+    finally:
+        dp.use_shipped(True)

@@ -21,6 +21,7 @@ import hashlib
 import json
 import math
 import time
+from collections import Counter
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
@@ -99,10 +100,20 @@ def run_length(quick: bool) -> dict:
                 sample_interval=0.5, replicas=2)
 
 
+#: where the points returned by :func:`measure_diffusion` came from, since the last
+#: :func:`describe_run` (``"dsmc"``, ``"cache"`` or ``"shipped"``)
+_sources: Counter = Counter()
+
+
 def describe_run(lengths: dict) -> str:
-    """One line describing a DSMC run length (for figure notes and the report)."""
-    return (f"DSMC: {lengths['particles']:,} particles, {lengths['replicas']} replicas, "
+    """One line describing a DSMC run length and where the points since the previous call
+    came from (for figure notes and the report)."""
+    text = (f"DSMC: {lengths['particles']:,} particles, {lengths['replicas']} replicas, "
             f"{lengths['blocks']} blocks of {lengths['block_length']:g}/nu_0")
+    if _sources:
+        text += " (points: " + ", ".join(f"{n} {k}" for k, n in sorted(_sources.items())) + ")"
+    _sources.clear()
+    return text
 
 
 def _cache_file(cache_dir: Path, req: DSMCRequest) -> Path:
@@ -176,6 +187,7 @@ def measure_diffusion(req: DSMCRequest, cache_dir: Path | None = None) -> DSMCPo
     if hit is None and _use_shipped:
         hit = read_shipped(req)
     if hit is not None:
+        _sources[hit.source] += 1
         return hit
     t0 = time.perf_counter()
     ckpt = None if cache_dir is None else Path(cache_dir) / "dsmc" / "checkpoints"
@@ -185,6 +197,7 @@ def measure_diffusion(req: DSMCRequest, cache_dir: Path | None = None) -> DSMCPo
         atomic_write_json(_cache_file(cache_dir, req), {
             "key": req.key(), "request": asdict(req), "value": value, "error": error,
             "wall_s": wall, "written": time.strftime("%Y-%m-%dT%H:%M:%S")})
+    _sources["dsmc"] += 1
     return DSMCPoint(value, error, asdict(req), wall, "dsmc")
 
 
