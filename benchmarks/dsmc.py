@@ -2,17 +2,23 @@
 
 1. Compiled kernel: collisions per second per core, d = 3, alpha = 0.5, N = 2e6 particles per
    species (full mixture, x_1 = 0.5, so 4e6 particles), from a Maxwellian start; the same for
-   the previous kernel (``benchmarks/dsmc_previous.py``, single speed bound) in the same run,
-   alternating, on the same 64-byte aligned rows and on rows that straddle cache lines (the
-   layout before the alignment), and the ratios.
+   the previous kernel (``benchmarks/dsmc_previous.py``: one candidate at a time, same
+   draws and same result) in the same run, alternating, and for the current kernel on rows
+   that straddle cache lines (numpy's default alignment), and the ratios.
 2. A plain vectorized-numpy DSMC of the same physics (same majorant, acceptance and collision
    rule; candidates processed in batches, pairs sharing a particle deferred), on fewer
    particles, per-collision rate and the ratio.
 3. Memory at N = 4e6: bytes of the particle arrays and the process's peak RSS.
 4. Wall time to measure the self-diffusion D* at alpha = 0.5 (d = 3) to 0.5% standard error
    with replicas on all cores.
+5. The memory floor: ns per random 64-byte row read (batched software prefetch, the access
+   pattern of the kernel) against the size of the particle array, and what it implies for
+   collisions/s at the measured candidates per collision (two rows per candidate).
 
-Usage: PYTHONPATH=src python benchmarks/dsmc.py [--quick]
+``--check`` first verifies on N = 2e5 (d = 2, 3; mixture and tracer) that the current and
+the previous kernel give bit-identical particles, clocks and random-number states.
+
+Usage: PYTHONPATH=src python benchmarks/dsmc.py [--quick] [--check]
 """
 
 from __future__ import annotations
@@ -26,10 +32,13 @@ import os
 import sys
 
 import numpy as np
+from numba import njit
 
 from granmix.dsmc import measure
 from granmix.dsmc.parallel import default_workers, run_replicas
-from granmix.dsmc.run import RunConfig, advance, build_system, start_block
+from granmix.dsmc import _kernels as K
+from granmix.dsmc.run import (RunConfig, advance, build_system, particle_rows, speed_cut,
+                              start_block)
 from granmix.mixture import Mixture
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -49,8 +58,7 @@ def _misaligned_copy(P: np.ndarray) -> np.ndarray:
 def kernel_rate(particles: int, reduced_time: float, seed: int = 1, previous: bool = False,
                 aligned: bool = True):
     """Collisions/s of the current kernel (or of the previous one, ``previous=True``);
-    ``aligned=False`` runs on rows that straddle cache lines (the layout before 64-byte
-    alignment)."""
+    ``aligned=False`` runs on rows that straddle cache lines (numpy's own alignment)."""
     mix = Mixture.create(3, 0.5, 1.0, 1.0, alpha=0.5)
     rng = np.random.default_rng(seed)
     t0 = time.perf_counter()
@@ -63,8 +71,8 @@ def kernel_rate(particles: int, reduced_time: float, seed: int = 1, previous: bo
         def step(s_target):
             dsmc_previous.collide_until(
                 sysm.P, sysm.d, sysm.off, sysm.masses, sysm.cls_i, sysm.cls_j, sysm.cls_K,
-                sysm.cls_alpha, sysm.cls_update_b, sysm.cls_heat, sysm.vmax, sysm.clock,
-                sysm.s_coeff, s_target, 2**62, sysm.rng_state, sysm.counts)
+                sysm.cls_alpha, sysm.cls_update_b, sysm.cls_heat, sysm.vmax, speed_cut(sysm),
+                sysm.clock, sysm.s_coeff, s_target, 2**62, sysm.rng_state, sysm.counts)
     else:
         def step(s_target):
             advance(sysm, s_target)
@@ -127,6 +135,60 @@ def numpy_reference_rate(particles: int, collisions: int, batch: int = 4096, see
     return done / elapsed, done, elapsed
 
 
+def check_identical(particles: int = 200_000) -> bool:
+    """Current and previous kernel from the same state: bit-identical results?"""
+    import copy
+    ok_all = True
+    for d in (2, 3):
+        for scheme, x in (("mixture", 0.3), ("tracer", 0.0)):
+            mix = Mixture.create(d, x, 2.0, 1.5, alpha=0.6)
+            one = build_system(RunConfig(mix, particles=particles, scheme=scheme),
+                               np.random.default_rng(7))
+            start_block(one)
+            two = copy.deepcopy(one)
+            for s, f in ((one, K.collide_until), (two, dsmc_previous.collide_until)):
+                f(s.P, s.d, s.off, s.masses, s.cls_i, s.cls_j, s.cls_K, s.cls_alpha,
+                  s.cls_update_b, s.cls_heat, s.vmax, speed_cut(s), s.clock, s.s_coeff,
+                  1e9, particles // 2, s.rng_state, s.counts)
+            same = all(np.array_equal(getattr(one, k), getattr(two, k))
+                       for k in ("P", "clock", "rng_state", "counts", "vmax"))
+            ok_all &= same
+            print(f"[0] d={d} {scheme}: {one.counts[0]} collisions, {one.counts[1]} "
+                  f"candidates; current == previous bit for bit: {same}")
+    return ok_all
+
+
+@njit(cache=True)
+def _random_rows(P, reads, key):
+    """Read ``reads`` random rows of P in batches of K.BATCH: prefetch all, then read all."""
+    n = P.shape[0]
+    idx = np.empty(K.BATCH, dtype=np.int64)
+    acc = 0.0
+    t = np.uint64(0)
+    for _ in range(reads // K.BATCH):
+        for q in range(K.BATCH):
+            a = int(K._uniform(key, t) * n)
+            t += np.uint64(1)
+            idx[q] = a
+            K._prefetch(P, a)
+        for q in range(K.BATCH):
+            acc += P[idx[q], 0]
+    return acc
+
+
+def random_row_ns(rows: int, reads: int = 4_000_000) -> float:
+    """ns per random row read from an array of ``rows`` 64-byte rows (best of 3)."""
+    P = particle_rows(rows)
+    P[:, 0] = 1.0
+    _random_rows(P, K.BATCH, np.uint64(1))
+    best = math.inf
+    for rep in range(3):
+        t0 = time.perf_counter()
+        _random_rows(P, reads, np.uint64(rep + 2))
+        best = min(best, time.perf_counter() - t0)
+    return best / reads * 1e9
+
+
 def time_to_half_percent(particles: int, workers: int, target: float = 5e-3):
     mix = Mixture.create(3, 0.5, 1.0, 1.0, alpha=0.5)
     blocks = 2
@@ -146,14 +208,18 @@ def time_to_half_percent(particles: int, workers: int, target: float = 5e-3):
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--quick", action="store_true", help="smaller kernel run")
+    ap.add_argument("--check", action="store_true",
+                    help="first check that the current and previous kernels agree bit for bit")
     args = ap.parse_args()
+    if args.check and not check_identical():
+        print("[0] MISMATCH between the current and the previous kernel")
     per_species = 2_000_000
     N = 2 * per_species
     s_len = 0.2 if args.quick else 1.0
     print(f"load: {os.getloadavg()[0]:.2f} {os.getloadavg()[1]:.2f} (1, 5 min) on "
           f"{os.cpu_count()} cores")
     variants = {"new": dict(), "previous": dict(previous=True),
-                "previous, unaligned rows": dict(previous=True, aligned=False)}
+                "new, unaligned rows": dict(aligned=False)}
     runs = {name: [] for name in variants}
     for _ in range(1 if args.quick else 2):
         for name, kw in variants.items():
@@ -166,9 +232,9 @@ def main() -> None:
     best = {k: max(r[0] for r in v) for k, v in runs.items()}
     rate, nbytes = best["new"], runs["new"][0][5]
     print(f"[1] ratio new/previous (best of each, same aligned rows): "
-          f"{best['new'] / best['previous']:.2f}; previous aligned/unaligned: "
-          f"{best['previous'] / best['previous, unaligned rows']:.2f}; new/(previous, "
-          f"unaligned) = {best['new'] / best['previous, unaligned rows']:.2f}")
+          f"{best['new'] / best['previous']:.2f}; new aligned/unaligned rows: "
+          f"{best['new'] / best['new, unaligned rows']:.2f}")
+    cand = 1 / runs["new"][0][1]
     np_n = 200_000
     np_rate, np_done, np_dt = numpy_reference_rate(np_n, 300_000 if args.quick else 1_000_000)
     small_rate = kernel_rate(np_n, 2.0)[0]
@@ -185,6 +251,11 @@ def main() -> None:
           f"({100 * rel:.2f}% standard error; Green-Kubo {D['gk'].value:.4f} ± {D['gk'].error:.4f}) "
           f"with {workers} replicas x N={cfg.particles} x {cfg.blocks} blocks "
           f"({ncoll:.2e} collisions) in {wall:.1f} s wall on {workers} cores")
+    for rows in (2**14, 2**17, 2**20, 2**22):
+        ns = random_row_ns(rows)
+        print(f"[5] random 64-byte row reads, array of {rows:.1e} rows ({rows * 64 / 2**20:.0f} "
+              f"MiB): {ns:.2f} ns/row; at {cand:.2f} candidates x 2 rows per collision the "
+              f"memory alone allows {1e9 / (2 * cand * ns):.2e} collisions/s")
 
 
 if __name__ == "__main__":

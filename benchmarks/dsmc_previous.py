@@ -1,11 +1,13 @@
-"""The previous DSMC collision kernel (one global speed majorant per species, counter-based
-draws), kept for the speed comparison in ``benchmarks/dsmc.py`` (not part of the
-library).
+"""The previous DSMC collision kernel (two-tier majorant, one candidate at a time with a
+look-ahead prefetch), kept for the speed comparison in ``benchmarks/dsmc.py`` (not part of
+the library).
 
-Same particle rows as :mod:`granmix.dsmc._kernels` (it ignores column 7, the tier column of
-the current kernel); the majorant of class c is K_c (v^max_i + v^max_j), K_c = k_c x (number
-of pairs of class c), with v^max_i a bound of every speed of species i; candidates are drawn
-uniformly and accepted with probability |g|/(v^max_i + v^max_j).
+It draws the same random numbers and produces the same collisions, bit for bit, as the
+current batched :func:`granmix.dsmc._kernels.collide_until` (checked by ``--check`` of
+``benchmarks/dsmc.py``). Its hot loop calls the helper ``_retier`` with array arguments;
+numba's inlining of such a call keeps ~5 atomic reference-count increments and decrements
+per call (``NRT_incref``/``NRT_decref``, visible with ``collide_until.inspect_asm``), about
+100 ns per collision: the largest single cost of this kernel, removed in the current one.
 """
 
 from __future__ import annotations
@@ -13,50 +15,48 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-# the random numbers, the prefetch hint and the impact direction are those of the current
-# kernel (unchanged since); only the pair selection below differs
-from granmix.dsmc._kernels import (_FOUR, _LOOK, _ONE, _THREE, _TWO, KIN, LOOKAHEAD, S, TAU,
-                                   _impulse, _prefetch, _uniform, _uniform_pos)
+from granmix.dsmc._kernels import (_FOUR, _ONE, _THREE, _TWO, KIN, NCELL, S, TAU, TIER,
+                                   _cell_table, _compact, _impulse, _pick, _prefetch,
+                                   _uniform, _uniform_pos, build_tiers)
 
-
-@njit(cache=True, inline="always")
-def _class_weights(cls_i, cls_j, cls_K, vmax, W):
-    R = 0.0
-    for c in range(W.shape[0]):
-        W[c] = cls_K[c] * (vmax[cls_i[c]] + vmax[cls_j[c]])
-        R += W[c]
-    return R
+LOOKAHEAD = 8  # candidates prefetched ahead
+_LOOK = np.uint64(LOOKAHEAD)
 
 
 @njit(inline="always")
-def _pick(u1, u2, u3, R, W, ncls, cls_i, cls_j, off):
-    """Map the draws (u1, u2, u3) of a candidate to (class, a, b, acceptance uniform)."""
-    x = u1 * R
-    c = 0
-    while c < ncls - 1 and x >= W[c]:
-        x -= W[c]
-        c += 1
-    i = cls_i[c]
-    j = cls_j[c]
-    ni = off[i + 1] - off[i]
-    a = off[i] + int(u2 * ni)
-    if i == j:
-        b = off[i] + int(u3 * (ni - 1))
-        if b >= a:
-            b += 1
-    else:
-        b = off[j] + int(u3 * (off[j + 1] - off[j]))
-    return c, a, b, x / W[c]
+def _retier(P, a, i, w2, vcut, off, fast, nlist, cap):
+    """Put particle a of species i into the tier of its new speed^2 w2.
+
+    Slow -> fast appends a new entry to the fast list; fast -> slow only marks the row
+    (TIER = -1), which leaves a stale entry behind (never a random write). Returns 1 if the
+    capacity F_i changed (the cell weights change).
+    """
+    if w2 > vcut[i] * vcut[i]:
+        if P[a, TIER] < 0.0:
+            grew = 0
+            if nlist[i] == cap[i]:
+                _compact(P, off, i, fast, nlist)
+                if 4 * nlist[i] > 3 * cap[i]:
+                    cap[i] = min(off[i + 1] - off[i], cap[i] + cap[i] // 2 + 16)
+                    grew = 1
+            fast[off[i] + nlist[i]] = a
+            P[a, TIER] = nlist[i]
+            nlist[i] += 1
+            return grew
+    elif P[a, TIER] >= 0.0:
+        P[a, TIER] = -1.0
+    return 0
 
 
 @njit(cache=True)
 def collide_until(P, d, off, masses, cls_i, cls_j, cls_K, cls_alpha, cls_update_b,
-                  cls_heat, vmax, clock, s_coeff, s_target, max_collisions, rng_state, counts):
+                  cls_heat, vmax, vcut, clock, s_coeff, s_target, max_collisions, rng_state,
+                  counts):
     """Run the exact collision process until s reaches ``s_target`` or ``max_collisions`` occur.
 
     Parameters (arrays are modified in place)
     ----------
-    P : (N, 8) float64, particle rows (see module docstring).
+    P : (N, 8) float64, particle rows (see module docstring), 64-byte aligned.
     d : dimension (2 or 3).  off : (nspecies+1,) int64 species offsets.
     masses : (nspecies,) float64.
     cls_i, cls_j : (C,) int64 species of the two partners of each collision class.
@@ -65,6 +65,8 @@ def collide_until(P, d, off, masses, cls_i, cls_j, cls_K, cls_alpha, cls_update_
     cls_update_b : (C,) int64, 0 in the tracer scheme's (1,2) class (partner b unchanged).
     cls_heat : (C,) int64, 1 if the class changes ``kin`` (the temperature-defining energy).
     vmax : (nspecies,) float64 speed bounds (raised in place when exceeded).
+    vcut : (nspecies,) float64 tier thresholds v^cut_i >= 0. Every value gives the same
+        process; it only sets the number of candidates per collision.
     clock : [tau, s, kin] (in place).  s_coeff : nu_0 = s_coeff * sqrt(kin).
     rng_state : uint64 [key1, key2, t, n2] (in place; see the module docstring).
     counts : int64[2] incremented by (collisions, candidates).
@@ -73,9 +75,21 @@ def collide_until(P, d, off, masses, cls_i, cls_j, cls_K, cls_alpha, cls_update_
     this is exact. Stopping after ``max_collisions`` consumes no extra draw, so chunking a run
     this way leaves the result unchanged. Returns 1 if ``s_target`` was reached, else 0.
     """
-    ncls = cls_i.shape[0]
-    W = np.empty(ncls)
-    R = _class_weights(cls_i, cls_j, cls_K, vmax, W)
+    nsp = off.shape[0] - 1
+    fast = np.zeros(P.shape[0], dtype=np.int32)
+    nlist = np.zeros(nsp, dtype=np.int64)
+    build_tiers(P, d, off, vcut, fast, nlist)
+    cap = np.empty(nsp, dtype=np.int64)
+    for i in range(nsp):
+        cap[i] = min(off[i + 1] - off[i], nlist[i] + nlist[i] // 2 + 16)
+    LOW = np.empty(NCELL)
+    CUM = np.empty(NCELL)
+    INVW = np.empty(NCELL)
+    CI = np.empty(NCELL, dtype=np.int64)
+    CJ = np.empty(NCELL, dtype=np.int64)
+    CC = np.empty(NCELL, dtype=np.int64)
+    CK = np.empty(NCELL, dtype=np.int64)
+    R = _cell_table(cls_i, cls_j, cls_K, off, vmax, vcut, cap, LOW, CUM, INVW, CI, CJ, CC, CK)
     g = np.empty(3)
     J = np.empty(3)
     tau = clock[TAU]
@@ -94,8 +108,9 @@ def collide_until(P, d, off, masses, cls_i, cls_j, cls_K, cls_alpha, cls_update_
     for lk in range(LOOKAHEAD):
         base = tt * _FOUR
         tt += _ONE
-        _, a, b, _ = _pick(_uniform(key1, base), _uniform(key1, base + _ONE),
-                           _uniform(key1, base + _TWO), R, W, ncls, cls_i, cls_j, off)
+        _, a, b, _, _, _, _ = _pick(_uniform(key1, base), _uniform(key1, base + _ONE),
+                                    _uniform(key1, base + _TWO), R, LOW, CUM, INVW, CI, CJ,
+                                    CK, off, fast, nlist, cap)
         _prefetch(P, a)
         _prefetch(P, b)
     prod = 1.0
@@ -103,28 +118,43 @@ def collide_until(P, d, off, masses, cls_i, cls_j, cls_K, cls_alpha, cls_update_
     while ncoll < max_collisions:
         # prefetch the rows of candidate t + LOOKAHEAD (a hint: the mapping is redone below)
         base = (t + _LOOK) * _FOUR
-        _, a, b, _ = _pick(_uniform(key1, base), _uniform(key1, base + _ONE),
-                           _uniform(key1, base + _TWO), R, W, ncls, cls_i, cls_j, off)
+        _, a, b, _, _, _, _ = _pick(_uniform(key1, base), _uniform(key1, base + _ONE),
+                                    _uniform(key1, base + _TWO), R, LOW, CUM, INVW, CI, CJ,
+                                    CK, off, fast, nlist, cap)
         _prefetch(P, a)
         _prefetch(P, b)
         base = t * _FOUR
         t += _ONE
         ncand += 1
-        c, a, b, u_acc = _pick(_uniform(key1, base), _uniform(key1, base + _ONE),
-                               _uniform(key1, base + _TWO), R, W, ncls, cls_i, cls_j, off)
+        cell, a, b, sa, sb, ok, u_acc = _pick(
+            _uniform(key1, base), _uniform(key1, base + _ONE), _uniform(key1, base + _TWO), R,
+            LOW, CUM, INVW, CI, CJ, CK, off, fast, nlist, cap)
         prod *= _uniform_pos(key1, base + _THREE)
         if prod < 1e-250:
             logsum += np.log(prod)
             prod = 1.0
-        i = cls_i[c]
-        j = cls_j[c]
+        if not ok:
+            continue  # slot beyond the end of a fast list
+        c = CC[cell]
+        i = CI[cell]
+        j = CJ[cell]
+        ta = P[a, TIER]
+        tb = P[b, TIER]
+        if (sa >= 0 and ta != sa) or (sb >= 0 and tb != sb):
+            continue  # stale entry of a fast list
+        bound = vcut[i] + vcut[j]
+        if ta >= 0.0:
+            bound += vmax[i]
+        if tb >= 0.0:
+            bound += vmax[j]
         g2 = 0.0
         for k in range(d):
             g[k] = P[a, k] - P[b, k]
             g2 += g[k] * g[k]
-        gg = np.sqrt(g2)
-        if u_acc * (vmax[i] + vmax[j]) >= gg:
+        ub = u_acc * bound
+        if ub * ub >= g2:
             continue
+        gg = np.sqrt(g2)
         # accepted: the time since the previous collision is Gamma(#candidates)/R
         dtau = -(np.log(prod) + logsum) / R
         prod = 1.0
@@ -144,6 +174,7 @@ def collide_until(P, d, off, masses, cls_i, cls_j, cls_K, cls_alpha, cls_update_
         one_alpha = 1.0 + cls_alpha[c]
         fa = one_alpha * mj / (mi + mj)  # mu_ji (1 + alpha_ij)
         fb = one_alpha * mi / (mi + mj)  # mu_ij (1 + alpha_ij)
+        changed = 0
         # stream a to now, then kick
         dta = tau - P[a, tcol]
         wa2 = 0.0
@@ -154,7 +185,8 @@ def collide_until(P, d, off, masses, cls_i, cls_j, cls_K, cls_alpha, cls_update_
         P[a, tcol] = tau
         if wa2 > vmax[i] * vmax[i]:
             vmax[i] = np.sqrt(wa2) * (1.0 + 1e-12)
-            R = _class_weights(cls_i, cls_j, cls_K, vmax, W)
+            changed = 1
+        changed += _retier(P, a, i, wa2, vcut, off, fast, nlist, cap)
         if cls_update_b[c] != 0:
             dtb = tau - P[b, tcol]
             wb2 = 0.0
@@ -165,7 +197,11 @@ def collide_until(P, d, off, masses, cls_i, cls_j, cls_K, cls_alpha, cls_update_
             P[b, tcol] = tau
             if wb2 > vmax[j] * vmax[j]:
                 vmax[j] = np.sqrt(wb2) * (1.0 + 1e-12)
-                R = _class_weights(cls_i, cls_j, cls_K, vmax, W)
+                changed = 1
+            changed += _retier(P, b, j, wb2, vcut, off, fast, nlist, cap)
+        if changed != 0:
+            R = _cell_table(cls_i, cls_j, cls_K, off, vmax, vcut, cap, LOW, CUM, INVW, CI,
+                            CJ, CC, CK)
         if cls_heat[c] != 0:
             # kinetic-energy change (x2): -(1 - alpha^2) m_i m_j/(m_i+m_j) (sigma.g)^2
             a2 = 0.0
@@ -182,5 +218,3 @@ def collide_until(P, d, off, masses, cls_i, cls_j, cls_K, cls_alpha, cls_update_
     counts[0] += ncoll
     counts[1] += ncand
     return reached
-
-

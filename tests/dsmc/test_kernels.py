@@ -47,6 +47,24 @@ def test_collide_until_matches_slow_reference(dimension, scheme, stop, cut):
         np.testing.assert_array_equal(sysm.P[rows, K.TIER] >= 0, fast)
 
 
+def test_batched_kernel_matches_reference_when_batches_are_clean(dimension, scheme):
+    """With N >> BATCH most candidates of a batch use the phase-B verdict (neither row has
+    changed since the batch began); the result must still be the one-at-a-time process."""
+    sysm, rng = small_system(dimension, scheme, particles=4000)
+    other = copy.deepcopy(sysm)
+    vcut = speed_cut(sysm)
+    args = (sysm.clock[K.S] + 5.0, 3000)
+    K.collide_until(sysm.P, *_kernel_args(sysm), sysm.vmax, vcut, sysm.clock, sysm.s_coeff,
+                    *args, sysm.rng_state, sysm.counts)
+    ref.collide_until(other.P, *_kernel_args(other), other.vmax, vcut, other.clock,
+                      other.s_coeff, *args, other.rng_state, other.counts)
+    assert sysm.counts[0] == 3000 and sysm.counts[1] > 3 * K.BATCH
+    np.testing.assert_array_equal(sysm.counts, other.counts)
+    np.testing.assert_array_equal(sysm.rng_state, other.rng_state)
+    np.testing.assert_allclose(sysm.P, other.P, rtol=1e-11, atol=1e-12)
+    np.testing.assert_allclose(sysm.clock, other.clock, rtol=1e-11)
+
+
 def test_rows_are_cache_line_aligned():
     for n in (1, 999, 4001):
         P = particle_rows(n)

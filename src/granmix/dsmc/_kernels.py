@@ -73,19 +73,35 @@ For the paper's tracer scheme (Sec. 4) the class (1,2) has ``update_b = 0``: onl
 velocity changes. Before a velocity changes, the particle's position is streamed to the
 current time: r += w (tau - tau_last); tau_last = tau. No other particle is touched.
 
-Random numbers and memory-level parallelism
--------------------------------------------
+Random numbers
+--------------
 Randomness is counter based: draw n of stream ``key`` is SplitMix64(key + n * golden gamma)
 (Steele, Lea & Flood 2014, the generator of Java's SplittableRandom; 53-bit uniforms).
 Candidate t uses draws 4t .. 4t+3 of stream ``key1`` (cell and acceptance, a, b, time);
 impact directions use stream ``key2`` sequentially. The whole state is ``rng_state = [key1,
 key2, t, n2]`` (uint64), so the same seed gives the same numbers, a compiled call and
-``NUMBA_DISABLE_JIT=1`` agree, and a checkpoint stores four integers. Because candidate t's
-draws are known in advance, the kernel maps candidate t + LOOKAHEAD with the current state
-and prefetches its two rows while it processes candidate t: the independent cache misses
-overlap. The mapping is repeated at processing time with the then current state, so a
-prefetch is only a hint and never changes a result. The cell choice is branch free
-(:func:`_pick`): a mispredicted jump per candidate cost more than the whole mapping.
+``NUMBA_DISABLE_JIT=1`` agree, and a checkpoint stores four integers.
+
+Batches (memory-level parallelism without changing a result)
+------------------------------------------------------------
+Because candidate t's draws are known in advance, :func:`collide_until` handles BATCH = 256
+candidates at a time. Phase A maps every candidate of the batch as a slow-cell candidate
+(the cell search, a and b are pure functions of the draws and of the cell table) and issues
+software prefetches of its two rows, so the ~500 independent cache misses overlap instead of
+being paid one after the other. Phase B evaluates the acceptance test of these candidates.
+Phase C walks through the batch in order. A candidate is *clean* if its cell is a slow one
+and neither of its rows has changed since the batch began: every velocity change stamps the
+row with the current time (column 2d), so "clean" is ``P[a, 2d] < tau_0 and P[b, 2d] <
+tau_0`` with tau_0 the time at the start of the batch (a row stamped exactly at tau_0 counts
+as changed: conservative). For a clean candidate phase B's verdict is the verdict the
+one-at-a-time process would reach now; every other candidate (fast cells, rows changed by an
+earlier collision of the batch) is evaluated again from its draws with the current lists and
+rows. A change of the cell table (a raised speed bound or a grown fast list, rare after the
+start) ends the batch and the next one starts at the next candidate. Hence the process, the
+draws consumed and the result are those of the one-at-a-time kernel bit for bit
+(``tests/dsmc/test_kernels.py``; ``benchmarks/dsmc.py --check`` compares with the previous
+one-at-a-time kernel, ``benchmarks/dsmc_previous.py``). The cell choice is branch free (a
+mispredicted jump per candidate cost more than the whole mapping).
 """
 
 from __future__ import annotations
@@ -94,7 +110,6 @@ import numpy as np
 from numba import config, njit
 
 ROW = 8  # doubles per particle row (one 64-byte cache line); supports d <= 3
-LOOKAHEAD = 8  # candidates prefetched ahead
 
 # indices into the ``clock`` state array
 TAU, S, KIN = 0, 1, 2
@@ -102,8 +117,6 @@ TAU, S, KIN = 0, 1, 2
 _M64 = (1 << 64) - 1
 # uint64 constants for counter arithmetic (mixing uint64 and int64 in numba gives float64)
 _ONE, _TWO, _THREE, _FOUR = (np.uint64(v) for v in range(1, 5))
-_LOOK = np.uint64(LOOKAHEAD)
-_MASK = np.uint64(LOOKAHEAD - 1)
 _U53 = 2.0 ** -53
 _GAMMA_I, _MIX1_I, _MIX2_I = 0x9E3779B97F4A7C15, 0xBF58476D1CE4E5B9, 0x94D049BB133111EB
 
@@ -351,29 +364,7 @@ def _compact(P, off, i, fast, nlist):
     nlist[i] = n
 
 
-@njit(inline="always")
-def _retier(P, a, i, w2, vcut, off, fast, nlist, cap):
-    """Put particle a of species i into the tier of its new speed^2 w2.
-
-    Slow -> fast appends a new entry to the fast list; fast -> slow only marks the row
-    (TIER = -1), which leaves a stale entry behind (never a random write). Returns 1 if the
-    capacity F_i changed (the cell weights change).
-    """
-    if w2 > vcut[i] * vcut[i]:
-        if P[a, TIER] < 0.0:
-            grew = 0
-            if nlist[i] == cap[i]:
-                _compact(P, off, i, fast, nlist)
-                if 4 * nlist[i] > 3 * cap[i]:
-                    cap[i] = min(off[i + 1] - off[i], cap[i] + cap[i] // 2 + 16)
-                    grew = 1
-            fast[off[i] + nlist[i]] = a
-            P[a, TIER] = nlist[i]
-            nlist[i] += 1
-            return grew
-    elif P[a, TIER] >= 0.0:
-        P[a, TIER] = -1.0
-    return 0
+BATCH = 256  # candidates mapped, prefetched and pre-evaluated together (see collide_until)
 
 
 @njit(cache=True)
@@ -399,6 +390,15 @@ def collide_until(P, d, off, masses, cls_i, cls_j, cls_K, cls_alpha, cls_update_
     rng_state : uint64 [key1, key2, t, n2] (in place; see the module docstring).
     counts : int64[2] incremented by (collisions, candidates).
 
+    Candidates are processed in batches of ``BATCH`` (module docstring, "Batches"): phase A
+    maps each candidate of the batch as if its cell were a slow one and prefetches its two
+    rows; phase B evaluates the acceptance of the slow-cell candidates; phase C goes through
+    the candidates in order, uses the phase-B verdict of a candidate whose two rows have not
+    changed since the batch began (a row's time stamp P[a, 2d] is older than the batch) and
+    re-evaluates every other one from its draws, exactly as a one-at-a-time kernel would. A
+    change of the cell table (a speed bound raised, a fast list grown) ends the batch. The
+    result is therefore that of the one-at-a-time kernel, bit for bit.
+
     Stopping at ``s_target`` discards the pending event; by the memorylessness of the process
     this is exact. Stopping after ``max_collisions`` consumes no extra draw, so chunking a run
     this way leaves the result unchanged. Returns 1 if ``s_target`` was reached, else 0.
@@ -418,6 +418,13 @@ def collide_until(P, d, off, masses, cls_i, cls_j, cls_K, cls_alpha, cls_update_
     CC = np.empty(NCELL, dtype=np.int64)
     CK = np.empty(NCELL, dtype=np.int64)
     R = _cell_table(cls_i, cls_j, cls_K, off, vmax, vcut, cap, LOW, CUM, INVW, CI, CJ, CC, CK)
+    # the batch: cell, a, b, acceptance uniform, time uniform, phase-B verdict
+    QK = np.empty(BATCH, dtype=np.int64)
+    QA = np.empty(BATCH, dtype=np.int64)
+    QB = np.empty(BATCH, dtype=np.int64)
+    QU = np.empty(BATCH)
+    QT = np.empty(BATCH)
+    QOK = np.empty(BATCH, dtype=np.int64)
     g = np.empty(3)
     J = np.empty(3)
     tau = clock[TAU]
@@ -432,112 +439,173 @@ def collide_until(P, d, off, masses, cls_i, cls_j, cls_K, cls_alpha, cls_update_
     ncand = 0
     reached = 0
     tcol = 2 * d
-    tt = t
-    for lk in range(LOOKAHEAD):
-        base = tt * _FOUR
-        tt += _ONE
-        _, a, b, _, _, _, _ = _pick(_uniform(key1, base), _uniform(key1, base + _ONE),
-                                    _uniform(key1, base + _TWO), R, LOW, CUM, INVW, CI, CJ,
-                                    CK, off, fast, nlist, cap)
-        _prefetch(P, a)
-        _prefetch(P, b)
     prod = 1.0
     logsum = 0.0
-    while ncoll < max_collisions:
-        # prefetch the rows of candidate t + LOOKAHEAD (a hint: the mapping is redone below)
-        base = (t + _LOOK) * _FOUR
-        _, a, b, _, _, _, _ = _pick(_uniform(key1, base), _uniform(key1, base + _ONE),
-                                    _uniform(key1, base + _TWO), R, LOW, CUM, INVW, CI, CJ,
-                                    CK, off, fast, nlist, cap)
-        _prefetch(P, a)
-        _prefetch(P, b)
-        base = t * _FOUR
-        t += _ONE
-        ncand += 1
-        cell, a, b, sa, sb, ok, u_acc = _pick(
-            _uniform(key1, base), _uniform(key1, base + _ONE), _uniform(key1, base + _TWO), R,
-            LOW, CUM, INVW, CI, CJ, CK, off, fast, nlist, cap)
-        prod *= _uniform_pos(key1, base + _THREE)
-        if prod < 1e-250:
-            logsum += np.log(prod)
+    while ncoll < max_collisions and reached == 0:
+        tau0 = tau
+        # phase A: map candidates t .. t + BATCH - 1 as slow-cell candidates, prefetch rows
+        tq = t
+        for q in range(BATCH):
+            base = tq * _FOUR
+            tq += _ONE
+            u1 = _uniform(key1, base)
+            u2 = _uniform(key1, base + _ONE)
+            u3 = _uniform(key1, base + _TWO)
+            x = u1 * R
+            k = 0
+            for m in range(NCELL - 1):
+                k += x >= CUM[m]
+            i = CI[k]
+            j = CJ[k]
+            ni = off[i + 1] - off[i]
+            a = off[i] + int(u2 * ni)
+            bi = off[i] + int(u3 * (ni - 1))
+            bi += bi >= a
+            bj = off[j] + int(u3 * (off[j + 1] - off[j]))
+            b = bi if i == j else bj
+            _prefetch(P, a)
+            _prefetch(P, b)
+            QK[q] = k
+            QA[q] = a
+            QB[q] = b
+            QU[q] = min((x - LOW[k]) * INVW[k], 1.0)
+            QT[q] = _uniform_pos(key1, base + _THREE)
+        # phase B: acceptance of the slow-cell candidates with the rows as they are now
+        for q in range(BATCH):
+            k = QK[q]
+            a = QA[q]
+            b = QB[q]
+            i = CI[k]
+            j = CJ[k]
+            bound = vcut[i] + vcut[j]
+            bound += vmax[i] if P[a, TIER] >= 0.0 else 0.0
+            bound += vmax[j] if P[b, TIER] >= 0.0 else 0.0
+            g2 = 0.0
+            for m in range(d):
+                gm = P[a, m] - P[b, m]
+                g2 += gm * gm
+            ub = QU[q] * bound
+            QOK[q] = (ub * ub < g2) and CK[k] == 0
+        # phase C: the candidates in order
+        for q in range(BATCH):
+            base = t * _FOUR
+            t += _ONE
+            ncand += 1
+            prod *= QT[q]
+            if prod < 1e-250:
+                logsum += np.log(prod)
+                prod = 1.0
+            cell = QK[q]
+            a = QA[q]
+            b = QB[q]
+            if CK[cell] == 0 and P[a, tcol] < tau0 and P[b, tcol] < tau0:
+                if QOK[q] == 0:
+                    continue  # phase B's verdict stands: neither row has changed since
+                g2 = 0.0
+                for m in range(d):
+                    g[m] = P[a, m] - P[b, m]
+                    g2 += g[m] * g[m]
+            else:  # a fast cell, or a row changed in this batch: evaluate from the draws
+                cell, a, b, sa, sb, ok, u_acc = _pick(
+                    _uniform(key1, base), _uniform(key1, base + _ONE),
+                    _uniform(key1, base + _TWO), R, LOW, CUM, INVW, CI, CJ, CK, off, fast,
+                    nlist, cap)
+                if not ok:
+                    continue  # slot beyond the end of a fast list
+                ta = P[a, TIER]
+                tb = P[b, TIER]
+                if (sa >= 0 and ta != sa) or (sb >= 0 and tb != sb):
+                    continue  # stale entry of a fast list
+                i = CI[cell]
+                j = CJ[cell]
+                bound = vcut[i] + vcut[j]
+                if ta >= 0.0:
+                    bound += vmax[i]
+                if tb >= 0.0:
+                    bound += vmax[j]
+                g2 = 0.0
+                for m in range(d):
+                    g[m] = P[a, m] - P[b, m]
+                    g2 += g[m] * g[m]
+                ub = u_acc * bound
+                if ub * ub >= g2:
+                    continue
+            c = CC[cell]
+            i = CI[cell]
+            j = CJ[cell]
+            gg = np.sqrt(g2)
+            # accepted: the time since the previous collision is Gamma(#candidates)/R
+            dtau = -(np.log(prod) + logsum) / R
             prod = 1.0
-        if not ok:
-            continue  # slot beyond the end of a fast list
-        c = CC[cell]
-        i = CI[cell]
-        j = CJ[cell]
-        ta = P[a, TIER]
-        tb = P[b, TIER]
-        if (sa >= 0 and ta != sa) or (sb >= 0 and tb != sb):
-            continue  # stale entry of a fast list
-        bound = vcut[i] + vcut[j]
-        if ta >= 0.0:
-            bound += vmax[i]
-        if tb >= 0.0:
-            bound += vmax[j]
-        g2 = 0.0
-        for k in range(d):
-            g[k] = P[a, k] - P[b, k]
-            g2 += g[k] * g[k]
-        ub = u_acc * bound
-        if ub * ub >= g2:
-            continue
-        gg = np.sqrt(g2)
-        # accepted: the time since the previous collision is Gamma(#candidates)/R
-        dtau = -(np.log(prod) + logsum) / R
-        prod = 1.0
-        logsum = 0.0
-        ds = s_rate * dtau
-        if s + ds >= s_target:
-            tau += (s_target - s) / s_rate
-            s = s_target
-            reached = 1
-            break
-        s += ds
-        tau += dtau
-        # collision rule (2.3)
-        n2 = _impulse(d, g, gg, key2, n2, J)
-        mi = masses[i]
-        mj = masses[j]
-        one_alpha = 1.0 + cls_alpha[c]
-        fa = one_alpha * mj / (mi + mj)  # mu_ji (1 + alpha_ij)
-        fb = one_alpha * mi / (mi + mj)  # mu_ij (1 + alpha_ij)
-        changed = 0
-        # stream a to now, then kick
-        dta = tau - P[a, tcol]
-        wa2 = 0.0
-        for k in range(d):
-            P[a, d + k] += P[a, k] * dta
-            P[a, k] -= fa * J[k]
-            wa2 += P[a, k] * P[a, k]
-        P[a, tcol] = tau
-        if wa2 > vmax[i] * vmax[i]:
-            vmax[i] = np.sqrt(wa2) * (1.0 + 1e-12)
-            changed = 1
-        changed += _retier(P, a, i, wa2, vcut, off, fast, nlist, cap)
-        if cls_update_b[c] != 0:
-            dtb = tau - P[b, tcol]
-            wb2 = 0.0
-            for k in range(d):
-                P[b, d + k] += P[b, k] * dtb
-                P[b, k] += fb * J[k]
-                wb2 += P[b, k] * P[b, k]
-            P[b, tcol] = tau
-            if wb2 > vmax[j] * vmax[j]:
-                vmax[j] = np.sqrt(wb2) * (1.0 + 1e-12)
-                changed = 1
-            changed += _retier(P, b, j, wb2, vcut, off, fast, nlist, cap)
-        if changed != 0:
-            R = _cell_table(cls_i, cls_j, cls_K, off, vmax, vcut, cap, LOW, CUM, INVW, CI,
-                            CJ, CC, CK)
-        if cls_heat[c] != 0:
-            # kinetic-energy change (x2): -(1 - alpha^2) m_i m_j/(m_i+m_j) (sigma.g)^2
-            a2 = 0.0
-            for k in range(d):
-                a2 += J[k] * J[k]
-            kin -= (1.0 - cls_alpha[c] * cls_alpha[c]) * mi * mj / (mi + mj) * a2
-            s_rate = s_coeff * np.sqrt(kin)
-        ncoll += 1
+            logsum = 0.0
+            ds = s_rate * dtau
+            if s + ds >= s_target:
+                tau += (s_target - s) / s_rate
+                s = s_target
+                reached = 1
+                break
+            s += ds
+            tau += dtau
+            # collision rule (2.3)
+            n2 = _impulse(d, g, gg, key2, n2, J)
+            mi = masses[i]
+            mj = masses[j]
+            one_alpha = 1.0 + cls_alpha[c]
+            fa = one_alpha * mj / (mi + mj)  # mu_ji (1 + alpha_ij)
+            fb = one_alpha * mi / (mi + mj)  # mu_ij (1 + alpha_ij)
+            changed = 0
+            # each end p of species sp: stream to now, kick by f J, then its tier (written
+            # out here, not as a helper: numba keeps reference counting around an inlined
+            # call with array arguments, ~100 ns per collision)
+            for e in range(2):
+                if e == 0:
+                    p = a
+                    sp = i
+                    f = -fa
+                else:
+                    if cls_update_b[c] == 0:
+                        break
+                    p = b
+                    sp = j
+                    f = fb
+                dt = tau - P[p, tcol]
+                w2 = 0.0
+                for m in range(d):
+                    P[p, d + m] += P[p, m] * dt
+                    P[p, m] += f * J[m]
+                    w2 += P[p, m] * P[p, m]
+                P[p, tcol] = tau
+                if w2 > vmax[sp] * vmax[sp]:
+                    vmax[sp] = np.sqrt(w2) * (1.0 + 1e-12)
+                    changed = 1
+                # tier: slow -> fast appends to the fast list (compacted when full, grown
+                # when still 3/4 full); fast -> slow only marks the row (a stale entry)
+                if w2 > vcut[sp] * vcut[sp]:
+                    if P[p, TIER] < 0.0:
+                        if nlist[sp] == cap[sp]:
+                            _compact(P, off, sp, fast, nlist)
+                            if 4 * nlist[sp] > 3 * cap[sp]:
+                                cap[sp] = min(off[sp + 1] - off[sp], cap[sp] + cap[sp] // 2 + 16)
+                                changed = 1
+                        fast[off[sp] + nlist[sp]] = p
+                        P[p, TIER] = nlist[sp]
+                        nlist[sp] += 1
+                elif P[p, TIER] >= 0.0:
+                    P[p, TIER] = -1.0
+            if cls_heat[c] != 0:
+                # kinetic-energy change (x2): -(1 - alpha^2) m_i m_j/(m_i+m_j) (sigma.g)^2
+                a2 = 0.0
+                for m in range(d):
+                    a2 += J[m] * J[m]
+                kin -= (1.0 - cls_alpha[c] * cls_alpha[c]) * mi * mj / (mi + mj) * a2
+                s_rate = s_coeff * np.sqrt(kin)
+            ncoll += 1
+            if changed != 0:
+                R = _cell_table(cls_i, cls_j, cls_K, off, vmax, vcut, cap, LOW, CUM, INVW, CI,
+                                CJ, CC, CK)
+                break  # the mapping of the rest of the batch is stale: start a new batch
+            if ncoll >= max_collisions:
+                break
     clock[TAU] = tau
     clock[S] = s
     clock[KIN] = kin
