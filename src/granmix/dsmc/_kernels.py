@@ -286,7 +286,38 @@ def _cell_table(cls_i, cls_j, cls_K, off, vmax, vcut, cap, LOW, CUM, INVW, CI, C
                 m += 1
     for q in range(max(m - 1, 0), NCELL):  # x = u R < R: the last cell needs no upper end
         CUM[q] = np.inf
+    for q in range(m, NCELL):  # never selected; defined for :func:`_cell_geometry`
+        LOW[q] = R
+        INVW[q] = 0.0
+        CI[q] = 0
+        CJ[q] = 0
+        CC[q] = 0
+        CK[q] = 0
     return R
+
+
+@njit(cache=True)
+def _cell_geometry(CI, CJ, CK, off, vcut, vmax, GI, GF, GS):
+    """Per-cell constants of the batched kernel (one table lookup instead of chains of them).
+
+    GI[k] = (off_i, off_j); GF[k] = (n_i, n_i - 1, n_j, v^cut_i + v^cut_j, v^max_i, v^max_j)
+    as floats (exact: the products u n are the same numbers as with integer n);
+    GS[k] = (i == j, slow cell). Rebuilt with the cell table.
+    """
+    for k in range(NCELL):
+        i = CI[k]
+        j = CJ[k]
+        ni = off[i + 1] - off[i]
+        GI[k, 0] = off[i]
+        GI[k, 1] = off[j]
+        GF[k, 0] = ni
+        GF[k, 1] = ni - 1
+        GF[k, 2] = off[j + 1] - off[j]
+        GF[k, 3] = vcut[i] + vcut[j]
+        GF[k, 4] = vmax[i]
+        GF[k, 5] = vmax[j]
+        GS[k, 0] = i == j
+        GS[k, 1] = CK[k] == 0
 
 
 @njit(inline="always")
@@ -418,13 +449,30 @@ def collide_until(P, d, off, masses, cls_i, cls_j, cls_K, cls_alpha, cls_update_
     CC = np.empty(NCELL, dtype=np.int64)
     CK = np.empty(NCELL, dtype=np.int64)
     R = _cell_table(cls_i, cls_j, cls_K, off, vmax, vcut, cap, LOW, CUM, INVW, CI, CJ, CC, CK)
+    GI = np.empty((NCELL, 2), dtype=np.int64)
+    GF = np.empty((NCELL, 6))
+    GS = np.empty((NCELL, 2), dtype=np.bool_)
+    _cell_geometry(CI, CJ, CK, off, vcut, vmax, GI, GF, GS)
+    # per class: mu_ji (1 + alpha_ij), mu_ij (1 + alpha_ij), and the energy loss factor
+    # (1 - alpha_ij^2) m_i m_j / (m_i + m_j) (same expressions, hence same numbers, as inline)
+    ncls = cls_i.shape[0]
+    FA = np.empty(ncls)
+    FB = np.empty(ncls)
+    HEAT = np.empty(ncls)
+    for c in range(ncls):
+        mi = masses[cls_i[c]]
+        mj = masses[cls_j[c]]
+        one_alpha = 1.0 + cls_alpha[c]
+        FA[c] = one_alpha * mj / (mi + mj)
+        FB[c] = one_alpha * mi / (mi + mj)
+        HEAT[c] = (1.0 - cls_alpha[c] * cls_alpha[c]) * mi * mj / (mi + mj)
     # the batch: cell, a, b, acceptance uniform, time uniform, phase-B verdict
     QK = np.empty(BATCH, dtype=np.int64)
     QA = np.empty(BATCH, dtype=np.int64)
     QB = np.empty(BATCH, dtype=np.int64)
     QU = np.empty(BATCH)
     QT = np.empty(BATCH)
-    QOK = np.empty(BATCH, dtype=np.int64)
+    QOK = np.empty(BATCH, dtype=np.bool_)
     g = np.empty(3)
     J = np.empty(3)
     tau = clock[TAU]
@@ -455,14 +503,11 @@ def collide_until(P, d, off, masses, cls_i, cls_j, cls_K, cls_alpha, cls_update_
             k = 0
             for m in range(NCELL - 1):
                 k += x >= CUM[m]
-            i = CI[k]
-            j = CJ[k]
-            ni = off[i + 1] - off[i]
-            a = off[i] + int(u2 * ni)
-            bi = off[i] + int(u3 * (ni - 1))
+            a = GI[k, 0] + int(u2 * GF[k, 0])
+            bi = GI[k, 0] + int(u3 * GF[k, 1])
             bi += bi >= a
-            bj = off[j] + int(u3 * (off[j + 1] - off[j]))
-            b = bi if i == j else bj
+            bj = GI[k, 1] + int(u3 * GF[k, 2])
+            b = bi if GS[k, 0] else bj
             _prefetch(P, a)
             _prefetch(P, b)
             QK[q] = k
@@ -475,17 +520,22 @@ def collide_until(P, d, off, masses, cls_i, cls_j, cls_K, cls_alpha, cls_update_
             k = QK[q]
             a = QA[q]
             b = QB[q]
-            i = CI[k]
-            j = CJ[k]
-            bound = vcut[i] + vcut[j]
-            bound += vmax[i] if P[a, TIER] >= 0.0 else 0.0
-            bound += vmax[j] if P[b, TIER] >= 0.0 else 0.0
+            bound = GF[k, 3]
+            bound += GF[k, 4] if P[a, TIER] >= 0.0 else 0.0
+            bound += GF[k, 5] if P[b, TIER] >= 0.0 else 0.0
             g2 = 0.0
             for m in range(d):
                 gm = P[a, m] - P[b, m]
                 g2 += gm * gm
             ub = QU[q] * bound
-            QOK[q] = (ub * ub < g2) and CK[k] == 0
+            QOK[q] = (ub * ub < g2) & GS[k, 1]
+            if not GS[k, 1]:  # a fast cell (~8 %): prefetch its true rows for phase C
+                base = (t + np.uint64(q)) * _FOUR
+                _, a, b, _, _, _, _ = _pick(_uniform(key1, base), _uniform(key1, base + _ONE),
+                                            _uniform(key1, base + _TWO), R, LOW, CUM, INVW, CI,
+                                            CJ, CK, off, fast, nlist, cap)
+                _prefetch(P, a)
+                _prefetch(P, b)
         # phase C: the candidates in order
         for q in range(BATCH):
             base = t * _FOUR
@@ -499,7 +549,7 @@ def collide_until(P, d, off, masses, cls_i, cls_j, cls_K, cls_alpha, cls_update_
             a = QA[q]
             b = QB[q]
             if CK[cell] == 0 and P[a, tcol] < tau0 and P[b, tcol] < tau0:
-                if QOK[q] == 0:
+                if not QOK[q]:
                     continue  # phase B's verdict stands: neither row has changed since
                 g2 = 0.0
                 for m in range(d):
@@ -548,11 +598,8 @@ def collide_until(P, d, off, masses, cls_i, cls_j, cls_K, cls_alpha, cls_update_
             tau += dtau
             # collision rule (2.3)
             n2 = _impulse(d, g, gg, key2, n2, J)
-            mi = masses[i]
-            mj = masses[j]
-            one_alpha = 1.0 + cls_alpha[c]
-            fa = one_alpha * mj / (mi + mj)  # mu_ji (1 + alpha_ij)
-            fb = one_alpha * mi / (mi + mj)  # mu_ij (1 + alpha_ij)
+            fa = FA[c]
+            fb = FB[c]
             changed = 0
             # each end p of species sp: stream to now, kick by f J, then its tier (written
             # out here, not as a helper: numba keeps reference counting around an inlined
@@ -597,12 +644,13 @@ def collide_until(P, d, off, masses, cls_i, cls_j, cls_K, cls_alpha, cls_update_
                 a2 = 0.0
                 for m in range(d):
                     a2 += J[m] * J[m]
-                kin -= (1.0 - cls_alpha[c] * cls_alpha[c]) * mi * mj / (mi + mj) * a2
+                kin -= HEAT[c] * a2
                 s_rate = s_coeff * np.sqrt(kin)
             ncoll += 1
             if changed != 0:
                 R = _cell_table(cls_i, cls_j, cls_K, off, vmax, vcut, cap, LOW, CUM, INVW, CI,
                                 CJ, CC, CK)
+                _cell_geometry(CI, CJ, CK, off, vcut, vmax, GI, GF, GS)
                 break  # the mapping of the rest of the batch is stale: start a new batch
             if ncoll >= max_collisions:
                 break
