@@ -84,10 +84,10 @@ key2, t, n2]`` (uint64), so the same seed gives the same numbers, a compiled cal
 
 Batches (memory-level parallelism without changing a result)
 ------------------------------------------------------------
-Because candidate t's draws are known in advance, :func:`collide_until` handles BATCH = 256
+Because candidate t's draws are known in advance, :func:`collide_until` handles BATCH = 64
 candidates at a time. Phase A maps every candidate of the batch as a slow-cell candidate
 (the cell search, a and b are pure functions of the draws and of the cell table) and issues
-software prefetches of its two rows, so the ~500 independent cache misses overlap instead of
+software prefetches of its two rows, so the ~130 independent cache misses overlap instead of
 being paid one after the other. Phase B evaluates the acceptance test of these candidates.
 Phase C walks through the batch in order. A candidate is *clean* if its cell is a slow one
 and neither of its rows has changed since the batch began: every velocity change stamps the
@@ -395,10 +395,14 @@ def _compact(P, off, i, fast, nlist):
     nlist[i] = n
 
 
-BATCH = 256  # candidates mapped, prefetched and pre-evaluated together (see collide_until)
+# candidates mapped, prefetched and pre-evaluated together (see collide_until): 64 measured
+# 3-5 % faster than 128 or 256 at N = 4e6, 10 % faster than 512 (AMD EPYC, 32 KB L1d)
+BATCH = 64
 
 
-@njit(cache=True)
+# error_model="numpy": no zero-divisor checks on the divisions (none can be zero here); the
+# results are the same numbers, 2-3 % faster
+@njit(cache=True, error_model="numpy")
 def collide_until(P, d, off, masses, cls_i, cls_j, cls_K, cls_alpha, cls_update_b,
                   cls_heat, vmax, vcut, clock, s_coeff, s_target, max_collisions, rng_state,
                   counts):
