@@ -15,9 +15,9 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from granmix.dsmc._kernels import (_FOUR, _ONE, _THREE, _TWO, KIN, NCELL, S, TAU, TIER,
-                                   _cell_table, _compact, _impulse, _pick, _prefetch,
-                                   _uniform, _uniform_pos, build_tiers)
+from granmix.dsmc._kernels import (_FOUR, _ONE, _THREE, _TWO, KIN, S, TAU, TIER, _cell_table,
+                                   _compact, _impulse, _pick, _prefetch, _tiers_and_cells,
+                                   _uniform, _uniform_pos)
 
 LOOKAHEAD = 8  # candidates prefetched ahead
 _LOOK = np.uint64(LOOKAHEAD)
@@ -75,21 +75,8 @@ def collide_until(P, d, off, masses, cls_i, cls_j, cls_K, cls_alpha, cls_update_
     this is exact. Stopping after ``max_collisions`` consumes no extra draw, so chunking a run
     this way leaves the result unchanged. Returns 1 if ``s_target`` was reached, else 0.
     """
-    nsp = off.shape[0] - 1
-    fast = np.zeros(P.shape[0], dtype=np.int32)
-    nlist = np.zeros(nsp, dtype=np.int64)
-    build_tiers(P, d, off, vcut, fast, nlist)
-    cap = np.empty(nsp, dtype=np.int64)
-    for i in range(nsp):
-        cap[i] = min(off[i + 1] - off[i], nlist[i] + nlist[i] // 2 + 16)
-    LOW = np.empty(NCELL)
-    CUM = np.empty(NCELL)
-    INVW = np.empty(NCELL)
-    CI = np.empty(NCELL, dtype=np.int64)
-    CJ = np.empty(NCELL, dtype=np.int64)
-    CC = np.empty(NCELL, dtype=np.int64)
-    CK = np.empty(NCELL, dtype=np.int64)
-    R = _cell_table(cls_i, cls_j, cls_K, off, vmax, vcut, cap, LOW, CUM, INVW, CI, CJ, CC, CK)
+    fast, nlist, cap, LOW, CUM, INVW, CI, CJ, CC, CK, R = _tiers_and_cells(
+        P, d, off, cls_i, cls_j, cls_K, vmax, vcut)
     g = np.empty(3)
     J = np.empty(3)
     tau = clock[TAU]

@@ -395,6 +395,31 @@ def _compact(P, off, i, fast, nlist):
     nlist[i] = n
 
 
+@njit(cache=True)
+def _tiers_and_cells(P, d, off, cls_i, cls_j, cls_K, vmax, vcut):
+    """Start of a kernel call: fast lists (:func:`build_tiers`) with capacities F_i = 1.5 x
+    occupation + 16, and the cell table (:func:`_cell_table`).
+
+    Returns (fast, nlist, cap, LOW, CUM, INVW, CI, CJ, CC, CK, R).
+    """
+    nsp = off.shape[0] - 1
+    fast = np.zeros(P.shape[0], dtype=np.int32)
+    nlist = np.zeros(nsp, dtype=np.int64)
+    build_tiers(P, d, off, vcut, fast, nlist)
+    cap = np.empty(nsp, dtype=np.int64)
+    for i in range(nsp):
+        cap[i] = min(off[i + 1] - off[i], nlist[i] + nlist[i] // 2 + 16)
+    LOW = np.empty(NCELL)
+    CUM = np.empty(NCELL)
+    INVW = np.empty(NCELL)
+    CI = np.empty(NCELL, dtype=np.int64)
+    CJ = np.empty(NCELL, dtype=np.int64)
+    CC = np.empty(NCELL, dtype=np.int64)
+    CK = np.empty(NCELL, dtype=np.int64)
+    R = _cell_table(cls_i, cls_j, cls_K, off, vmax, vcut, cap, LOW, CUM, INVW, CI, CJ, CC, CK)
+    return fast, nlist, cap, LOW, CUM, INVW, CI, CJ, CC, CK, R
+
+
 # candidates mapped, prefetched and pre-evaluated together (see collide_until): 64 measured
 # 3-5 % faster than 128 or 256 at N = 4e6, 10 % faster than 512 (AMD EPYC, 32 KB L1d)
 BATCH = 64
@@ -438,21 +463,8 @@ def collide_until(P, d, off, masses, cls_i, cls_j, cls_K, cls_alpha, cls_update_
     this is exact. Stopping after ``max_collisions`` consumes no extra draw, so chunking a run
     this way leaves the result unchanged. Returns 1 if ``s_target`` was reached, else 0.
     """
-    nsp = off.shape[0] - 1
-    fast = np.zeros(P.shape[0], dtype=np.int32)
-    nlist = np.zeros(nsp, dtype=np.int64)
-    build_tiers(P, d, off, vcut, fast, nlist)
-    cap = np.empty(nsp, dtype=np.int64)
-    for i in range(nsp):
-        cap[i] = min(off[i + 1] - off[i], nlist[i] + nlist[i] // 2 + 16)
-    LOW = np.empty(NCELL)
-    CUM = np.empty(NCELL)
-    INVW = np.empty(NCELL)
-    CI = np.empty(NCELL, dtype=np.int64)
-    CJ = np.empty(NCELL, dtype=np.int64)
-    CC = np.empty(NCELL, dtype=np.int64)
-    CK = np.empty(NCELL, dtype=np.int64)
-    R = _cell_table(cls_i, cls_j, cls_K, off, vmax, vcut, cap, LOW, CUM, INVW, CI, CJ, CC, CK)
+    fast, nlist, cap, LOW, CUM, INVW, CI, CJ, CC, CK, R = _tiers_and_cells(
+        P, d, off, cls_i, cls_j, cls_K, vmax, vcut)
     GI = np.empty((NCELL, 2), dtype=np.int64)
     GF = np.empty((NCELL, 6))
     GS = np.empty((NCELL, 2), dtype=np.bool_)
