@@ -18,10 +18,10 @@ def _kernel_args(sysm):
 
 
 @pytest.mark.parametrize("stop", ["collisions", "time"])
-@pytest.mark.parametrize("cut", [0.0, 0.3, 3.0])
+@pytest.mark.parametrize("cut", [0.0, 0.3, 3.5])
 def test_collide_until_matches_slow_reference(dimension, scheme, stop, cut):
     """Same draws, same collisions, same numbers, whatever the tier threshold (cut = 0: every
-    particle fast; 3: the production value, a few per cent fast; 0.3: lists that churn, fill
+    particle fast; 3.5: the production value, about 1 % fast; 0.3: lists that churn, fill
     up, get compacted and grow; cut in r.m.s. velocity components)."""
     sysm, rng = small_system(dimension, scheme, particles=60)
     other = copy.deepcopy(sysm)

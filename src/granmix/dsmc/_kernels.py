@@ -44,9 +44,9 @@ speed bound
 .. math:: B_a = v^{cut}_i + [\,|w_a| > v^{cut}_i\,]\; v^{max}_i ,
 
 v^max_i a bound of every speed of species i (raised at once when a post-collisional speed
-exceeds it) and v^cut_i a threshold of about 3 r.m.s. velocity components (an input: any
+exceeds it) and v^cut_i a threshold of about 3.5 r.m.s. velocity components (an input: any
 value gives the same process, it only sets the cost). Particles above the threshold
-("fast", a few per cent) are listed per species; the pair majorant summed over the pairs of
+("fast", about 1 %) are listed per species; the pair majorant summed over the pairs of
 each class c splits into cells that are cheap to sample (:func:`_cell_table`): a slow cell
 (a, b uniform in their species, weight K_c (v^cut_i + v^cut_j), K_c = k_c x number of pairs)
 and fast cells (one end drawn from the F_i slots of a fast list, the other uniform). A
@@ -545,7 +545,7 @@ def collide_until(P, d, off, masses, cls_i, cls_j, cls_K, cls_alpha, cls_update_
                 g2 += gm * gm
             ub = QU[q] * bound
             QOK[q] = (ub * ub < g2) & GS[k, 1]
-            if not GS[k, 1]:  # a fast cell (~8 %): prefetch its true rows for phase C
+            if not GS[k, 1]:  # a fast cell (a few %): prefetch its true rows for phase C
                 base = (t + np.uint64(q)) * _FOUR
                 _, a, b, _, _, _, _ = _pick(_uniform(key1, base), _uniform(key1, base + _ONE),
                                             _uniform(key1, base + _TWO), R, LOW, CUM, INVW, CI,

@@ -249,7 +249,7 @@ def particle_rows(n: int) -> np.ndarray:
 
     One row is one cache line only if the array is aligned: numpy aligns large blocks to 16
     bytes, and a row straddling two lines costs the kernel an extra cache miss per touch
-    (1.56e6 against 2.45e6 collisions/s at N = 4e6, measured with ``benchmarks/dsmc.py``).
+    (2.54e6 against 3.57e6 collisions/s at N = 4e6, measured with ``benchmarks/dsmc.py``).
     """
     buf = np.zeros(n * K.ROW + 8)
     start = (-buf.ctypes.data % 64) // buf.itemsize
@@ -312,7 +312,7 @@ def build_system(config: RunConfig, rng: np.random.Generator) -> _System:
 
 
 #: tier threshold in units of the species' r.m.s. velocity component (see :func:`speed_cut`)
-CUT_SIGMAS = 3.0
+CUT_SIGMAS = 3.5
 #: particles per species that estimate the r.m.s. velocity for the threshold
 CUT_SAMPLE = 4096
 
@@ -322,9 +322,12 @@ def speed_cut(sysm: _System) -> np.ndarray:
 
     <w^2>_i is estimated from an evenly strided subset of at most CUT_SAMPLE particles of
     species i (particle order carries no information on velocities). The value only sets the
-    efficiency of the kernel, never its result (see ``_kernels.collide_until``): about 3 % of
-    the particles of a 3-d Maxwellian are faster than 3 sigma, and 2.6-3.4 sigma gave the
-    most collisions per second at N = 4e6 (2.7-2.9e6/s, against 2.3e6/s at 2.2 sigma).
+    efficiency of the kernel, never its result (see ``_kernels.collide_until``): about 1 % of
+    the particles of a 3-d Maxwellian are faster than 3.5 sigma. With the batched kernel,
+    d = 3, alpha = 0.5, N = 4e6 (AMD EPYC VM), 3.4-3.6 sigma gave the most collisions per
+    second (3.7e6/s; 3.3e6/s at 3 sigma, 2.5e6/s at 2.6, 3.4e6/s at 4.5); in d = 2 3.0 and 3.5
+    sigma are equal (3.45e6/s). Fewer fast particles mean more candidates (3.6 instead of 3.4
+    per collision) but fewer fast-cell candidates, which the batched kernel re-evaluates.
     """
     cut = np.zeros(2)
     for i in range(2):
