@@ -470,7 +470,8 @@ def collide_until(P, d, off, masses, cls_i, cls_j, cls_K, cls_alpha, cls_update_
     GS = np.empty((NCELL, 2), dtype=np.bool_)
     _cell_geometry(CI, CJ, CK, off, vcut, vmax, GI, GF, GS)
     # per class: mu_ji (1 + alpha_ij), mu_ij (1 + alpha_ij), and the energy loss factor
-    # (1 - alpha_ij^2) m_i m_j / (m_i + m_j) (same expressions, hence same numbers, as inline)
+    # (1 - alpha_ij^2) m_i m_j / (m_i + m_j): the expressions of the one-at-a-time kernel, so
+    # the same numbers
     ncls = cls_i.shape[0]
     FA = np.empty(ncls)
     FB = np.empty(ncls)
