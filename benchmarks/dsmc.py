@@ -24,6 +24,7 @@ Usage: PYTHONPATH=src python benchmarks/dsmc.py [--quick] [--check]
 from __future__ import annotations
 
 import argparse
+import copy
 import math
 import resource
 import time
@@ -55,6 +56,15 @@ def _misaligned_copy(P: np.ndarray) -> np.ndarray:
     return out
 
 
+def advance_previous(sysm, s_target: float, max_collisions: int = 2**62) -> None:
+    """``run.advance`` with the previous (one-at-a-time) kernel: same arguments, same tiers."""
+    dsmc_previous.collide_until(
+        sysm.P, sysm.d, sysm.off, sysm.masses, sysm.cls_i, sysm.cls_j, sysm.cls_K,
+        sysm.cls_alpha, sysm.cls_update_b, sysm.cls_heat, sysm.vmax, speed_cut(sysm),
+        sysm.clock, sysm.s_coeff, float(s_target), int(max_collisions), sysm.rng_state,
+        sysm.counts)
+
+
 def kernel_rate(particles: int, reduced_time: float, seed: int = 1, previous: bool = False,
                 aligned: bool = True):
     """Collisions/s of the current kernel (or of the previous one, ``previous=True``);
@@ -67,19 +77,11 @@ def kernel_rate(particles: int, reduced_time: float, seed: int = 1, previous: bo
         sysm.P = _misaligned_copy(sysm.P)
     start_block(sysm)
     setup = time.perf_counter() - t0
-    if previous:
-        def step(s_target):
-            dsmc_previous.collide_until(
-                sysm.P, sysm.d, sysm.off, sysm.masses, sysm.cls_i, sysm.cls_j, sysm.cls_K,
-                sysm.cls_alpha, sysm.cls_update_b, sysm.cls_heat, sysm.vmax, speed_cut(sysm),
-                sysm.clock, sysm.s_coeff, s_target, 2**62, sysm.rng_state, sysm.counts)
-    else:
-        def step(s_target):
-            advance(sysm, s_target)
-    step(1e-3)  # compile / warm up
+    step = advance_previous if previous else advance
+    step(sysm, 1e-3)  # compile / warm up
     c0 = sysm.counts.copy()
     t0 = time.perf_counter()
-    step(sysm.clock[1] + reduced_time)
+    step(sysm, sysm.clock[1] + reduced_time)
     dt = time.perf_counter() - t0
     dc = sysm.counts - c0
     nbytes = sysm.P.nbytes + sysm.C0.nbytes
@@ -137,7 +139,6 @@ def numpy_reference_rate(particles: int, collisions: int, batch: int = 4096, see
 
 def check_identical(particles: int = 200_000) -> bool:
     """Current and previous kernel from the same state: bit-identical results?"""
-    import copy
     ok_all = True
     for d in (2, 3):
         for scheme, x in (("mixture", 0.3), ("tracer", 0.0)):
@@ -146,10 +147,8 @@ def check_identical(particles: int = 200_000) -> bool:
                                np.random.default_rng(7))
             start_block(one)
             two = copy.deepcopy(one)
-            for s, f in ((one, K.collide_until), (two, dsmc_previous.collide_until)):
-                f(s.P, s.d, s.off, s.masses, s.cls_i, s.cls_j, s.cls_K, s.cls_alpha,
-                  s.cls_update_b, s.cls_heat, s.vmax, speed_cut(s), s.clock, s.s_coeff,
-                  1e9, particles // 2, s.rng_state, s.counts)
+            advance(one, 1e9, particles // 2)
+            advance_previous(two, 1e9, particles // 2)
             same = all(np.array_equal(getattr(one, k), getattr(two, k))
                        for k in ("P", "clock", "rng_state", "counts", "vmax"))
             ok_all &= same
