@@ -24,3 +24,15 @@ def dimension(request):
 @pytest.fixture(params=["mixture", "tracer"])
 def scheme(request):
     return request.param
+
+
+def measured(command, mixture, *, particles, seed, replicas=1, **overrides):
+    """A measurement as the ``granmix dsmc`` commands make it (pilot, run-length policy,
+    verdict), run in this process: the summary of :func:`granmix.dsmc.study.summarize`."""
+    from granmix.dsmc.run import run_replica
+    from granmix.dsmc.study import plan_measurement, summarize
+
+    plan = plan_measurement(command, mixture, particles=particles, replicas=replicas,
+                            seed=seed, **overrides)
+    results = [run_replica(plan.config, k) for k in range(replicas)]
+    return summarize(command, plan, results)

@@ -196,16 +196,23 @@ def collide_until(P, d, off, masses, cls_i, cls_j, cls_K, cls_alpha, cls_update_
     counts += (ncoll, ncand)
 
 
-def measure_sums(P, C0, d, off, tau, rho_factor, c_factor):
-    """Reference version of :func:`granmix.dsmc._kernels.measure_pass` (returns the sums)."""
-    out = np.zeros((len(off) - 1, 6))
+def sample_pass(P, C0, d, off, tau, rho_factor, c_factor, shift, scale):
+    """Reference version of :func:`granmix.dsmc._kernels.sample_pass`: returns the sums
+    (columns C2, C4, RHO2, C0RHO, C0C, WMAX2, W2NEW, WNEW..) and renormalizes P in place."""
+    out = np.zeros((len(off) - 1, 7 + d))
     for i in range(len(off) - 1):
         rows = P[off[i]:off[i + 1]]
-        w = rows[:, :d]
+        w = rows[:, :d].copy()
         r = rows[:, d:2 * d] + w * (tau - rows[:, 2 * d])[:, None]
         c0 = C0[off[i]:off[i + 1]]
-        w2 = (w**2).sum(1)
-        out[i] = [w2.sum(), (w2**2).sum(), rho_factor[i]**2 * (r**2).sum(),
-                  rho_factor[i] * (c0 * r).sum(), c_factor[i] * (c0 * w).sum(),
-                  w2.max() if w2.size else 0.0]
+        c2 = (w**2).sum(1) * c_factor[i] ** 2
+        wn = (w - shift[:d]) * scale
+        rows[:, :d] = wn
+        rows[:, d:2 * d] = r
+        rows[:, 2 * d] = 0.0
+        n2 = (wn**2).sum(1)
+        out[i, :7] = [c2.sum(), (c2**2).sum(), rho_factor[i]**2 * (r**2).sum(),
+                      rho_factor[i] * (c0 * r).sum(), c_factor[i] * (c0 * w).sum(),
+                      n2.max() if n2.size else 0.0, n2.sum()]
+        out[i, 7:] = wn.sum(0)
     return out

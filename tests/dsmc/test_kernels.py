@@ -71,16 +71,23 @@ def test_rows_are_cache_line_aligned():
         assert P.shape == (n, K.ROW) and P.ctypes.data % 64 == 0 and not P.any()
 
 
-def test_measure_pass_matches_reference(dimension, scheme):
+@pytest.mark.parametrize("scale", [1.0, 1.7])
+def test_sample_pass_matches_reference(dimension, scheme, scale):
+    """The measurement and the renormalization (streaming, Galilean shift, rescaling)."""
     sysm, rng = small_system(dimension, scheme)
     advance(sysm, 2.0)
-    sums = np.zeros((2, 6))
-    K.measure_pass(sysm.P, sysm.C0, sysm.d, sysm.off, sysm.clock[K.TAU], sysm.rho_factor,
-                   sysm.c_factor(), sums)
-    expected = ref.measure_sums(sysm.P, sysm.C0, sysm.d, sysm.off, sysm.clock[K.TAU],
-                                sysm.rho_factor, sysm.c_factor())
-    np.testing.assert_allclose(sums, expected, rtol=1e-12)
-    assert np.all(sums[:, 2] > 0)  # particles have moved
+    other = copy.deepcopy(sysm)
+    shift = np.array([0.01, -0.02, 0.03])
+    sums = np.zeros((2, K.WNEW + 3))
+    K.sample_pass(sysm.P, sysm.C0, sysm.d, sysm.off, sysm.clock[K.TAU], sysm.rho_factor,
+                  sysm.c_factor(), shift, scale, sums)
+    expected = ref.sample_pass(other.P, other.C0, other.d, other.off, other.clock[K.TAU],
+                               other.rho_factor, other.c_factor(), shift, scale)
+    np.testing.assert_allclose(sums[:, :K.WNEW + dimension], expected, rtol=1e-12,
+                               atol=1e-14)
+    np.testing.assert_allclose(sysm.P, other.P, rtol=1e-13, atol=1e-15)
+    assert np.all(sums[:, K.RHO2] > 0)  # particles have moved
+    assert np.all(sysm.P[:, 2 * dimension] == 0.0)  # every row streamed to tau
 
 
 def test_impulse_direction_distribution(dimension):
@@ -152,7 +159,7 @@ def test_incremental_energy_tracks_exact_energy(dimension, scheme):
     assert abs(sysm.clock[K.KIN] - sysm.exact_kin()) < 1e-11 * kin0
     assert sysm.exact_kin() < 1e-2 * kin0
     sample(sysm)
-    assert sysm.clock[K.KIN] == sysm.exact_kin()
+    assert sysm.clock[K.KIN] == pytest.approx(sysm.exact_kin(), rel=1e-14)
 
 
 def test_positions_stream_with_velocities():
@@ -160,7 +167,8 @@ def test_positions_stream_with_velocities():
     sysm, rng = small_system(3, "mixture")
     sysm.P[:, 6] = 0.0
     w = sysm.P[:, :3].copy()
-    sums = ref.measure_sums(sysm.P, sysm.C0, 3, sysm.off, 2.5, sysm.rho_factor, sysm.c_factor())
+    sums = ref.sample_pass(sysm.P.copy(), sysm.C0, 3, sysm.off, 2.5, sysm.rho_factor,
+                           sysm.c_factor(), np.zeros(3), 1.0)
     expected = [sysm.rho_factor[i] ** 2 * 2.5**2 * (w[sysm.off[i]:sysm.off[i + 1]] ** 2).sum()
                 for i in range(2)]
-    np.testing.assert_allclose(sums[:, 2], expected, rtol=1e-12)
+    np.testing.assert_allclose(sums[:, K.RHO2], expected, rtol=1e-12)

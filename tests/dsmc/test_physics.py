@@ -1,7 +1,9 @@
 """DSMC against theory: zeta*, a_2, T_1/T_2, self- and tracer diffusion (fixed seeds).
 
-Every tolerance is (number of measured standard errors) + (stated accuracy of the
-approximate theory), so each assertion can fail if the simulation is wrong.
+Every run has the run length of the policy (pilot, blocks of 24 correlation times, >= 10
+blocks) and must be converged by its own diagnostics. Every tolerance is (number of measured
+standard errors) + (stated accuracy of the approximate theory), so each assertion can fail if
+the simulation is wrong.
 """
 
 import math
@@ -14,29 +16,29 @@ from granmix.mixture import Mixture
 from granmix.dsmc import measure
 from granmix.dsmc.reference import (cooling_rate_one_component, self_diffusion_first_sonine,
                                     sonine_a2_one_component)
-from granmix.dsmc.run import RunConfig, run_replica
+from .conftest import measured
 
 Z = 4.0  # standard errors allowed
 
 
+def _checked(summary):
+    assert summary["status"] == "converged", summary["reasons"]
+    return summary["estimates"]
+
+
 @lru_cache(maxsize=None)
-def one_component(d, alpha, particles=20_000, blocks=8):
+def one_component(d, alpha, particles=20_000):
     mix = Mixture.create(d, 0.5, 1.0, 1.0, alpha=alpha)
-    cfg = RunConfig(mix, particles=particles, transient=10.0, blocks=blocks, block_length=10.0,
-                    sample_interval=0.5, seed=2024)
-    res = [run_replica(cfg, 0)]
-    return measure.hcs(res), measure.diffusion(res, (0, 1))
+    est = _checked(measured("self-diffusion", mix, particles=particles, seed=2024))
+    return est["hcs"], est["diffusion"]
 
 
 @lru_cache(maxsize=None)
-def tracer(d, mass_ratio, diameter_ratio, alpha_22, alpha_12, particles=20_000, blocks=8,
-           block_length=10.0):
+def tracer(d, mass_ratio, diameter_ratio, alpha_22, alpha_12, particles=20_000):
     mix = Mixture.create(d, 0.0, mass_ratio, diameter_ratio, alpha_11=alpha_12,
                          alpha_22=alpha_22, alpha_12=alpha_12)
-    cfg = RunConfig(mix, scheme="tracer", particles=particles, transient=10.0, blocks=blocks,
-                    block_length=block_length, sample_interval=0.5, seed=77)
-    res = [run_replica(cfg, 0)]
-    return mix, measure.hcs(res), measure.diffusion(res, (0,))
+    est = _checked(measured("tracer-diffusion", mix, particles=particles, seed=77))
+    return mix, est["hcs"], est["diffusion"]
 
 
 def _a2(h):
@@ -78,9 +80,11 @@ def test_cumulant_a2_matches_sonine_estimate(d, alpha):
 def test_msd_and_green_kubo_agree(d, alpha):
     _, D = one_component(d, alpha)
     diff = D["msd_minus_gk"]
-    assert diff.n == 8
+    assert diff.n == 10
     assert abs(diff.value) < Z * diff.error
-    assert diff.error < 0.01 * D["msd"].value
+    # resolving power: the Green-Kubo noise grows with the window, sqrt(L/tau); with the
+    # policy's blocks of 24 correlation times the paired error is 0.5-1.1 % here
+    assert diff.error < 0.015 * D["msd"].value
     assert abs(D["msd_lag1_correlation"]) < 0.8  # blocks are close to independent
 
 
@@ -142,9 +146,7 @@ def test_temperature_ratio_matches_theory(scheme):
         mix, h, _ = tracer(3, 0.25, 0.5, 0.5, 0.5)  # paper Fig. 3, alpha_12 = 0.5
     else:
         mix = Mixture.create(3, 0.5, 4.0, 1.0, alpha=0.7)
-        cfg = RunConfig(mix, particles=20_000, transient=10.0, blocks=6, block_length=10.0,
-                        sample_interval=0.5, seed=5)
-        h = measure.hcs([run_replica(cfg, 0)])
+        h = _checked(measured("hcs", mix, particles=20_000, seed=5))["hcs"]
     gamma = float(hcs_theory.homogeneous_cooling_state(mix).temperature_ratio)
     g = h["temperature_ratio"]
     assert abs(gamma - 1) > 0.05  # non-equipartition is actually tested

@@ -109,6 +109,10 @@ from __future__ import annotations
 import numpy as np
 from numba import config, njit
 
+#: recorded with every DSMC result: 1 one candidate at a time, 2 batched candidates,
+#: 3 batched candidates with the renormalizing sample pass (same collision process throughout)
+KERNEL_VERSION = 3
+
 ROW = 8  # doubles per particle row (one 64-byte cache line); supports d <= 3
 
 # indices into the ``clock`` state array
@@ -681,24 +685,40 @@ def collide_until(P, d, off, masses, cls_i, cls_j, cls_K, cls_alpha, cls_update_
     return reached
 
 
-@njit(cache=True)
-def measure_pass(P, C0, d, off, tau, rho_factor, c_factor, sums):
-    """One read-only pass over all particles at simulation time ``tau``.
+#: columns of the ``sums`` table of :func:`sample_pass` (per species)
+C2, C4, RHO2, C0RHO, C0C, WMAX2, W2NEW, WNEW = 0, 1, 2, 3, 4, 5, 6, 7
 
-    For each species i (row i of ``sums``, which is overwritten) accumulates
-    0: sum w^2, 1: sum |w|^4, 2: sum rho^2, 3: sum c0.rho, 4: sum c0.c, 5: max |w|^2,
-    where r(tau) = r + w (tau - tau_last) is the displacement since the block start,
-    rho = rho_factor[i] * r (displacement in units of v_th/nu_0) and c = c_factor[i] * w
-    (velocity in units of v_th = sqrt(2T/m_i)); c0 is the value of c at the block start.
+
+@njit(cache=True)
+def sample_pass(P, C0, d, off, tau, rho_factor, c_factor, shift, scale, sums):
+    """One pass over all particles at simulation time ``tau``: measure, then renormalize.
+
+    Measurement, with the velocities as they are (row i of ``sums`` for species i; ``sums``
+    has at least 7 + d columns and is overwritten): C2 = sum c^2, C4 = sum c^4,
+    RHO2 = sum rho^2, C0RHO = sum c0.rho, C0C = sum c0.c, where r(tau) = r + w (tau - tau_last)
+    is the displacement since the block start, rho = rho_factor[i] r (displacement in units
+    of v_th/nu_0) and c = c_factor[i] w (velocity in units of v_th = sqrt(2T/m_i)); c0 is c
+    at the block start.
+
+    Renormalization (the exact change of units of docs/dsmc.md, "Time scaling"): every row is
+    streamed to ``tau`` (r = r(tau), tau_last = 0, so the caller restarts the clock at 0) and
+    its velocity becomes (w - shift) * scale: a Galilean shift (the round-off drift of the
+    centre of mass) and a change of the velocity unit. Of the new velocities it accumulates
+    WMAX2 = max |w|^2, W2NEW = sum |w|^2 and WNEW + k = sum w_k (k < d).
+    ``scale = 1`` and ``shift = 0`` leave the velocities unchanged (a pure measurement).
     """
     tcol = 2 * d
     for i in range(off.shape[0] - 1):
-        s_w2 = 0.0
-        s_w4 = 0.0
+        s_c2 = 0.0
+        s_c4 = 0.0
         s_r2 = 0.0
         s_c0r = 0.0
         s_c0c = 0.0
         m2 = 0.0
+        s_w2 = 0.0
+        mom0 = 0.0
+        mom1 = 0.0
+        mom2 = 0.0
         rf = rho_factor[i]
         cf = c_factor[i]
         for a in range(off[i], off[i + 1]):
@@ -707,26 +727,46 @@ def measure_pass(P, C0, d, off, tau, rho_factor, c_factor, sums):
             r2 = 0.0
             c0r = 0.0
             c0w = 0.0
+            n2 = 0.0
             for k in range(d):
                 w = P[a, k]
                 r = P[a, d + k] + w * dt
+                P[a, d + k] = r
                 w2 += w * w
                 r2 += r * r
                 c0r += C0[a, k] * r
                 c0w += C0[a, k] * w
-            s_w2 += w2
-            s_w4 += w2 * w2
+                wn = (w - shift[k]) * scale
+                P[a, k] = wn
+                n2 += wn * wn
+                if k == 0:
+                    mom0 += wn
+                elif k == 1:
+                    mom1 += wn
+                else:
+                    mom2 += wn
+            P[a, tcol] = 0.0
+            c2 = w2 * cf * cf
+            s_c2 += c2
+            s_c4 += c2 * c2
             s_r2 += r2
             s_c0r += c0r
             s_c0c += c0w
-            if w2 > m2:
-                m2 = w2
-        sums[i, 0] = s_w2
-        sums[i, 1] = s_w4
-        sums[i, 2] = s_r2 * rf * rf
-        sums[i, 3] = s_c0r * rf
-        sums[i, 4] = s_c0c * cf
-        sums[i, 5] = m2
+            s_w2 += n2
+            if n2 > m2:
+                m2 = n2
+        sums[i, C2] = s_c2
+        sums[i, C4] = s_c4
+        sums[i, RHO2] = s_r2 * rf * rf
+        sums[i, C0RHO] = s_c0r * rf
+        sums[i, C0C] = s_c0c * cf
+        sums[i, WMAX2] = m2
+        sums[i, W2NEW] = s_w2
+        sums[i, WNEW] = mom0
+        if d > 1:
+            sums[i, WNEW + 1] = mom1
+        if d > 2:
+            sums[i, WNEW + 2] = mom2
 
 
 @njit(cache=True)

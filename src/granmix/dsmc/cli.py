@@ -2,229 +2,70 @@
 
 Commands: ``hcs`` (T_1/T_2, a_2, zeta* of a mixture), ``self-diffusion`` (mechanically
 equivalent particles) and ``tracer-diffusion`` (the paper's tracer scheme, x_1 -> 0). Each
-writes ``result.json`` (estimates, error bars, theory values, run information) and
-``series.npz`` (time series) into ``--out``, atomically; checkpoints go to
-``--out/checkpoints`` and finished replicas to ``--out/replicas``, so ``--resume`` continues an
-interrupted run to exactly the numbers of a straight run with the same seed.
+runs a pilot that measures the relaxation and correlation times, plans the run length from
+them (:mod:`granmix.dsmc.policy`; every run-length option overrides the plan), runs the
+replicas and writes ``plan.json``, ``result.json`` (estimates, error bars, verdict, run length
+in correlation times, theory values) and ``series.npz`` into ``--out``, atomically;
+checkpoints go to ``--out/checkpoints`` and finished replicas to ``--out/replicas``, so
+``--resume`` continues an interrupted run to exactly the numbers of a straight run.
+
+Exit status: 0 for a converged result, 3 when the run's own diagnostics say it is not
+converged (the reasons are printed and stored in result.json), 2 for bad input, 130 when
+interrupted. The computation lives in :mod:`granmix.dsmc.study`; this module only parses
+options and prints.
 
 Usable as ``python -m granmix.dsmc.cli ...`` or registered as a sub-group of the main CLI.
 """
 
 from __future__ import annotations
 
-import json
 import math
 import sys
-import time
 from pathlib import Path
 
 import click
-import numpy as np
 
 from ..cli_options import mixture_options, single_mixture_from_options
-from ..io import atomic_write_json, atomic_write_npz
-from ..mixture import Mixture, ParameterError
-from . import measure
-from .parallel import default_workers, run_replicas
-from .reference import (cooling_rate_one_component, self_diffusion_first_sonine,
-                        sonine_a2_one_component, theory_values)
-from .run import ReplicaResult, RunConfig, nominal_collision_frequency, species_counts
+from ..mixture import ParameterError
+from .parallel import default_workers
+from .policy import PILOT_PARTICLES
+from .run import TIME_MODES
+from .study import (COMMANDS, command_mixture, pilot_key, plan_measurement, read_pilot,
+                    run_measurement)
 
-__all__ = ["dsmc", "main", "run_command"]
+__all__ = ["dsmc", "main", "EXIT_NOT_CONVERGED"]
 
-COMMANDS = {
-    "hcs": {"scheme": "mixture", "species": None, "default_x": 0.5},
-    "self-diffusion": {"scheme": "mixture", "species": (0, 1), "default_x": 0.5},
-    "tracer-diffusion": {"scheme": "tracer", "species": (0,), "default_x": 0.0},
-}
+#: exit status of a run whose diagnostics say it is not a result
+EXIT_NOT_CONVERGED = 3
 
 
-# ----------------------------------------------------------------------------- pure API
-def make_config(command: str, *, dimension=3, mole_fraction=None, mass_ratio=1.0,
-                diameter_ratio=1.0, alpha=1.0, alpha_11=None, alpha_22=None, alpha_12=None,
-                particles=100_000, collisions_per_particle=300.0, transient=10.0,
-                block_length=40.0, sample_interval=0.5, seed=0) -> RunConfig:
-    """Validated :class:`RunConfig` for ``command`` (raises ParameterError on bad input).
-
-    ``collisions_per_particle`` (nominal, Maxwellian estimate, for the species that collides
-    least) fixes the number of measurement blocks of each replica.
-    """
-    spec = COMMANDS[command]
-    x = spec["default_x"] if mole_fraction is None else mole_fraction
-    mix = Mixture.create(dimension, x, mass_ratio, diameter_ratio, alpha=alpha,
-                         alpha_11=alpha_11, alpha_22=alpha_22, alpha_12=alpha_12)
-    if command == "self-diffusion":
-        bad = [f"{k}={float(v):g}" for k, v in (("mass_ratio", mix.mass_ratio),
-                                              ("diameter_ratio", mix.diameter_ratio)) if v != 1]
-        if not (mix.alpha_11 == mix.alpha_22 == mix.alpha_12):
-            bad.append(f"alpha_11={float(mix.alpha_11):g}, alpha_22={float(mix.alpha_22):g}, "
-                       f"alpha_12={float(mix.alpha_12):g}")
-        if bad:
-            raise ParameterError("self-diffusion needs mechanically equivalent particles "
-                                 "(mass_ratio=1, diameter_ratio=1, alpha_11=alpha_22=alpha_12); "
-                                 "got " + "; ".join(bad))
-    if not (isinstance(collisions_per_particle, (int, float))
-            and math.isfinite(collisions_per_particle) and collisions_per_particle > 0):
-        raise ParameterError("collisions_per_particle must be a finite number in (0, inf), got "
-                             f"{collisions_per_particle!r}")
-    if not (isinstance(block_length, (int, float)) and block_length > 0):
-        raise ParameterError(f"block_length must be a finite number in (0, inf), got {block_length!r}")
-    counts = species_counts(mix, spec["scheme"], int(particles)) if isinstance(
-        particles, (int, np.integer)) and not isinstance(particles, bool) else (1, 1)
-    nu = nominal_collision_frequency(mix, spec["scheme"])
-    nu_min = float(np.min(nu[np.array(counts) > 0])) if any(counts) else float(np.min(nu))
-    blocks = max(2, int(math.ceil(collisions_per_particle / (nu_min * block_length))))
-    return RunConfig(mix, scheme=spec["scheme"], particles=particles, transient=transient,
-                     blocks=blocks, block_length=block_length, sample_interval=sample_interval,
-                     seed=seed)
-
-
-def _to_jsonable(x):
-    if isinstance(x, measure.Estimate):
-        return x.as_dict()
-    if isinstance(x, dict):
-        return {k: _to_jsonable(v) for k, v in x.items()}
-    if isinstance(x, (list, tuple)):
-        return [_to_jsonable(v) for v in x]
-    if isinstance(x, np.generic):
-        return x.item()
-    if isinstance(x, float) and not math.isfinite(x):
-        return None
-    return x
-
-
-def write_json_atomic(path: Path, data: dict) -> None:
-    atomic_write_json(path, _to_jsonable(data))
-
-
-def write_npz_atomic(path: Path, arrays: dict) -> None:
-    atomic_write_npz(path, **arrays)
-
-
-def _save_replica(path: Path, res: ReplicaResult) -> None:
-    meta = {"config": res.config, "replica": res.replica, "species_counts": res.species_counts,
-            "collisions": res.collisions, "candidates": res.candidates,
-            "reduced_time": res.reduced_time}
-    write_npz_atomic(path, {"meta": np.array(json.dumps(meta)), **res.to_arrays()})
-
-
-def _load_replica(path: Path, config: RunConfig) -> ReplicaResult | None:
-    with np.load(path, allow_pickle=False) as z:
-        meta = json.loads(str(z["meta"]))
-        arrays = {k: z[k] for k in z.files if k != "meta"}
-    if meta["config"] != json.loads(json.dumps(config.as_dict())):
-        return None
-    return ReplicaResult(config=meta["config"], replica=meta["replica"],
-                         species_counts=tuple(meta["species_counts"]),
-                         collisions=meta["collisions"], candidates=meta["candidates"],
-                         reduced_time=meta["reduced_time"], **arrays)
-
-
-def summarize(command: str, config: RunConfig, results: list[ReplicaResult]) -> dict:
-    """Estimates, theory values and run information for ``results`` (pure; no I/O)."""
-    mix = config.mixture
-    d = int(mix.dimension)
-    spec = COMMANDS[command]
-    est: dict = {"hcs": measure.hcs(results)}
-    theory = theory_values(mix if command != "self-diffusion" else
-                           Mixture.create(d, float(mix.x_1), alpha=float(mix.alpha_11)))
-    equal = bool(mix.mass_ratio == 1 and mix.diameter_ratio == 1
-                 and mix.alpha_11 == mix.alpha_22 == mix.alpha_12)
-    if equal and config.scheme == "mixture":
-        a = float(mix.alpha_11)
-        theory["a2_sonine"] = float(sonine_a2_one_component(d, a))
-        theory["zeta_star_maxwellian"] = float(cooling_rate_one_component(d, a))
-        theory["zeta_star_with_measured_a2"] = float(cooling_rate_one_component(
-            d, a, est["hcs"]["a2_1"].value * 0.5 + est["hcs"]["a2_2"].value * 0.5
-            if mix.x_1 not in (0, 1) else est["hcs"]["a2_2"].value))
-    if command == "self-diffusion":
-        theory["D_star_first_sonine_eq_3_31"] = float(self_diffusion_first_sonine(d, float(mix.alpha_11)))
-    if spec["species"] is not None:
-        est["diffusion"] = measure.diffusion(results, spec["species"])
-    ncoll = sum(r.collisions for r in results)
-    ncand = sum(r.candidates for r in results)
-    n_total = sum(sum(r.species_counts) for r in results)
-    return {
-        "command": command,
-        "config": config.as_dict(),
-        "replicas": len(results),
-        "species_counts": list(results[0].species_counts),
-        "estimates": est,
-        "theory": theory,
-        "collisions": ncoll,
-        "candidates": ncand,
-        "acceptance": ncoll / ncand if ncand else None,
-        "collisions_per_particle": 2.0 * ncoll / n_total,
-        "reduced_time_per_replica": results[0].reduced_time,
-    }
-
-
-def run_command(command: str, config: RunConfig, *, replicas: int = 2, out: str | Path,
-                resume: bool = False, workers: int | None = None, scheduler: str | None = None,
-                local_cluster: bool = False, progress=None) -> dict:
-    """Run (or resume) ``replicas`` replicas, write result.json and series.npz, return the summary."""
-    if isinstance(replicas, bool) or not isinstance(replicas, int) or replicas < 1:
-        raise ParameterError(f"replicas must be an integer >= 1, got {replicas!r}")
-    out = Path(out)
-    (out / "checkpoints").mkdir(parents=True, exist_ok=True)
-    (out / "replicas").mkdir(parents=True, exist_ok=True)
-    fp = config.fingerprint()
-    done: dict[int, ReplicaResult] = {}
-    for k in range(replicas):
-        rp = out / "replicas" / f"replica_{k:04d}_{fp}.npz"
-        cp = out / "checkpoints" / f"replica_{k:04d}_{fp}.npz"
-        if resume and rp.exists():
-            res = _load_replica(rp, config)
-            if res is not None:
-                done[k] = res
-        elif not resume:
-            for p in (rp, cp):
-                if p.exists():
-                    p.unlink()
-    todo = [k for k in range(replicas) if k not in done]
-    t0 = time.perf_counter()
-
-    def save(res: ReplicaResult) -> None:
-        _save_replica(out / "replicas" / f"replica_{res.replica:04d}_{fp}.npz", res)
-        cp = out / "checkpoints" / f"replica_{res.replica:04d}_{fp}.npz"
-        if cp.exists():
-            cp.unlink()
-
-    new = run_replicas(config, todo,
-                       checkpoints=[str(out / "checkpoints" / f"replica_{k:04d}_{fp}.npz")
-                                    for k in todo],
-                       resume=resume, workers=workers, scheduler=scheduler,
-                       local_cluster=local_cluster, progress=progress, on_result=save)
-    for res in new:
-        done[res.replica] = res
-    results = [done[k] for k in range(replicas)]
-    summary = summarize(command, config, results)
-    summary["wall_time_s_this_invocation"] = time.perf_counter() - t0
-    spec = COMMANDS[command]
-    series = measure.time_series(results, spec["species"] or (0, 1))
-    write_npz_atomic(out / "series.npz", series)
-    write_json_atomic(out / "result.json", summary)
-    return summary
-
-
-# ----------------------------------------------------------------------------- click layer
-def _mixture_options(default_x: float):
+def _options(default_x: float):
     def deco(f):
         opts = [
             click.option("--particles", type=int, default=100_000, show_default=True,
                          help="Simulated particles: total N (mixture scheme) or per species "
                               "(tracer scheme)."),
             click.option("--replicas", type=int, default=2, show_default=True),
-            click.option("--collisions-per-particle", type=float, default=300.0,
-                         show_default=True,
-                         help="Measurement length per replica (nominal collisions per "
-                              "particle of the species that collides least)."),
-            click.option("--transient", type=float, default=10.0, show_default=True,
-                         help="Collisions per particle discarded to reach the HCS."),
-            click.option("--block-length", type=float, default=40.0, show_default=True,
-                         help="Measurement block length in units of 1/nu_0."),
-            click.option("--sample-interval", type=float, default=0.5, show_default=True,
-                         help="Sampling interval in units of 1/nu_0."),
+            click.option("--time", "time_mode", type=click.Choice(TIME_MODES),
+                         default="scaled", show_default=True,
+                         help="scaled: exact frequent renormalization; real: blocks in real "
+                              "time without rescaling, D* from eq. (4.1) with the measured "
+                              "T(t) (the cross-check of the time map)."),
+            click.option("--block-length", type=float, default=None,
+                         help="Block length in 1/nu_0 [default: 20 correlation times, from "
+                              "the pilot]."),
+            click.option("--transient", type=float, default=None,
+                         help="Collisions per particle discarded to reach the HCS [default: "
+                              "15 relaxation times and 10 correlation times, from the pilot]."),
+            click.option("--blocks", type=int, default=None,
+                         help="Blocks per replica [default: 10 in all]."),
+            click.option("--collisions-per-particle", type=float, default=None,
+                         help="Ask for more blocks: at least this many nominal collisions per "
+                              "particle of the species that collides least."),
+            click.option("--sample-interval", type=float, default=None,
+                         help="Sampling interval in 1/nu_0 [default: 0.5]."),
+            click.option("--pilot-particles", type=int, default=PILOT_PARTICLES,
+                         show_default=True, help="Particles of the pilot (at most --particles)."),
             click.option("--seed", type=int, default=0, show_default=True),
             click.option("--out", type=click.Path(file_okay=False), default=None,
                          help="Output directory (default results/dsmc/<command>)."),
@@ -255,17 +96,25 @@ def _print_table(summary: dict) -> None:
     from rich.table import Table
 
     th = summary["theory"]
+    undefined = th.get("undefined", {})
     est = summary["estimates"]
     h = est["hcs"]
+    rl = summary["run_length"]
     table = Table(title=f"granmix dsmc {summary['command']}: "
                         f"{summary['replicas']} replicas × {summary['species_counts']} particles, "
+                        f"{rl['blocks']} blocks × {rl['block_length']:.4g}/ν₀, "
                         f"{summary['collisions_per_particle']:.3g} collisions/particle")
     for col in ("quantity", "DSMC", "theory (1st Sonine / Maxwellian)", "2nd Sonine",
                 "DSMC/theory"):
         table.add_column(col)
 
+    def cell(key):
+        if key in undefined:
+            return undefined[key]["word"]
+        return _fmt(th.get(key))
+
     def ratio(v, t):
-        return "—" if t in (None, 0) else f"{v / t:.4f}"
+        return "—" if t is None or not math.isfinite(t) or t == 0 else f"{v / t:.4f}"
 
     g = h["temperature_ratio"]
     if summary["command"] != "self-diffusion":
@@ -278,54 +127,76 @@ def _print_table(summary: dict) -> None:
         a = h[k]
         table.add_row(k, _fmt(a.value, a.error), _fmt(th.get("a2_sonine")), "", "")
     if "diffusion" in est:
-        t1 = th.get("D_star_first_sonine") or th.get("D_star_first_sonine_eq_3_31")
+        k1 = ("D_star_first_sonine_eq_3_31" if "D_star_first_sonine_eq_3_31" in th
+              else "D_star_first_sonine")
         t2 = th.get("D_star_second_sonine")
-        for k, name in (("msd", "D* (MSD, eq. 4.1)"), ("gk", "D* (Green-Kubo)")):
+        t2 = t2 if t2 is not None and math.isfinite(t2) else th.get(k1)
+        headline = summary["result"]["estimator"]
+        for k, name in (("msd", "D* (MSD, eq. 4.1)"), ("gk", "D* (Green-Kubo)"),
+                        ("real_time", "D* (real time, eq. 4.1)")):
             e = est["diffusion"][k]
-            table.add_row(name, _fmt(e.value, e.error), _fmt(t1), _fmt(t2),
-                          ratio(e.value, t2 or t1))
-        dd = est["diffusion"]["msd_minus_gk"]
-        table.add_row("D*_MSD − D*_GK", _fmt(dd.value, dd.error), "0", "", "")
+            if k == "real_time" and headline != "real_time":
+                continue
+            table.add_row(name + (" ◀" if k == headline else ""), _fmt(e.value, e.error),
+                          cell(k1), cell("D_star_second_sonine"), ratio(e.value, t2))
+        wd = est["diffusion"]["window_dependence"]
+        table.add_row("D* late − early window", _fmt(wd.value, wd.error), "0", "", "")
     Console(stderr=False).print(table)
-    if "diffusion" in est and est["diffusion"]["block_too_short"]:
-        dr = est["diffusion"]["gk_plateau_drift"]
-        click.echo(f"warning: the Green-Kubo integral still grows over the second half of a "
-                   f"block ({_fmt(dr.value, dr.error)}); both D* estimates are biased low: "
-                   "increase --block-length", err=True)
+    for key, info in undefined.items():
+        click.echo(f"{info['word']}: {key.replace('_', ' ')}: {info['reason']}")
+    if "diffusion" in est:
+        click.echo(f"run length: transient {rl['transient_reduced_time']:.4g}/ν₀ "
+                   f"({rl['transient_correlation_times']:.3g} correlation times), window "
+                   f"[{rl['window'][0]:.4g}, {rl['window'][1]:.4g}]/ν₀ starting "
+                   f"{rl['window_start_correlation_times']:.3g} correlation times in; "
+                   f"correlation time {rl['correlation_time']:.4g}/ν₀ (this run's VACF), "
+                   f"{rl['degrees_of_freedom']} degrees of freedom")
 
 
 def _make_command(command: str):
     spec = COMMANDS[command]
 
     @click.command(name=command)
-    @_mixture_options(spec["default_x"])
+    @_options(spec["default_x"])
     @click.pass_context
-    def cmd(ctx, particles, replicas, collisions_per_particle, transient,
-            block_length, sample_interval, seed, out, resume, workers, scheduler,
-            local_cluster, quiet, **options):
+    def cmd(ctx, particles, replicas, time_mode, block_length, transient, blocks,
+            collisions_per_particle, sample_interval, pilot_particles, seed, out, resume,
+            workers, scheduler, local_cluster, quiet, **options):
+        out_dir = Path(out) if out else Path("results") / "dsmc" / command
         try:
             mix = single_mixture_from_options(options, f"dsmc {command}")
-            config = make_config(
+            mix = command_mixture(
                 command, dimension=int(mix.dimension), mole_fraction=float(mix.x_1),
                 mass_ratio=float(mix.mass_ratio), diameter_ratio=float(mix.diameter_ratio),
                 alpha_11=float(mix.alpha_11), alpha_22=float(mix.alpha_22),
-                alpha_12=float(mix.alpha_12), particles=particles,
-                collisions_per_particle=collisions_per_particle, transient=transient,
-                block_length=block_length, sample_interval=sample_interval, seed=seed)
-            if isinstance(replicas, bool) or replicas < 1:
-                raise ParameterError(f"replicas must be an integer >= 1, got {replicas}")
-            if workers is not None and workers < 1:
-                raise ParameterError(f"workers must be an integer >= 1, got {workers}")
+                alpha_12=float(mix.alpha_12))
+            for name, v in (("replicas", replicas), ("workers", workers),
+                            ("pilot_particles", pilot_particles)):
+                if v is not None and v < 1:
+                    raise ParameterError(f"{name} must be an integer >= 1, got {v}")
+            key = pilot_key(command, mix, particles, seed, pilot_particles)
+            pilot = read_pilot(out_dir / "plan.json", key) if resume else None
+            with _Status(quiet) as status:
+                plan = plan_measurement(
+                    command, mix, particles=particles, replicas=replicas, seed=seed,
+                    time=time_mode, block_length=block_length, transient=transient,
+                    sample_interval=sample_interval, blocks=blocks,
+                    collisions_per_particle=collisions_per_particle, pilot=pilot,
+                    pilot_particles=pilot_particles, progress=status)
         except ParameterError as exc:
             click.echo(f"error: {exc}", err=True)
             ctx.exit(2)
-        out_dir = Path(out) if out else Path("results") / "dsmc" / command
-        summary = _run_with_progress(command, config, replicas, out_dir, resume, workers,
-                                     scheduler, local_cluster, quiet)
+        summary = _run_with_progress(command, plan, replicas, out_dir, resume, workers,
+                                     scheduler, local_cluster, quiet, key)
         if summary is None:
             ctx.exit(130)
         _print_table(summary)
         click.echo(f"wrote {out_dir / 'result.json'} and {out_dir / 'series.npz'}")
+        if summary["status"] != "converged":
+            click.echo("NOT CONVERGED — these numbers are not a result:", err=True)
+            for reason in summary["reasons"]:
+                click.echo(f"  - {reason}", err=True)
+            ctx.exit(EXIT_NOT_CONVERGED)
 
     cmd.__doc__ = {
         "hcs": "Homogeneous cooling state of a mixture: T1/T2, a2 of each species, zeta*.",
@@ -336,12 +207,37 @@ def _make_command(command: str):
     return cmd
 
 
-def _run_with_progress(command, config, replicas, out_dir, resume, workers, scheduler,
-                       local_cluster, quiet):
+class _Status:
+    """A one-line status for the pilot stage (rich), silent with --quiet."""
+
+    def __init__(self, quiet: bool):
+        self.quiet = quiet
+        self._status = None
+
+    def __enter__(self):
+        if not self.quiet:
+            from rich.console import Console
+
+            self._status = Console(stderr=True).status("pilot")
+            self._status.__enter__()
+        return self
+
+    def __call__(self, text: str) -> None:
+        if self._status is not None:
+            self._status.update(text)
+
+    def __exit__(self, *exc):
+        if self._status is not None:
+            self._status.__exit__(*exc)
+        return False
+
+
+def _run_with_progress(command, plan, replicas, out_dir, resume, workers, scheduler,
+                       local_cluster, quiet, key):
     from rich.progress import (BarColumn, MofNCompleteColumn, Progress, TextColumn,
                                TimeElapsedColumn, TimeRemainingColumn)
 
-    total = replicas * (config.blocks + 1)
+    total = replicas * (plan.config.blocks + 1)
     state = {}
     columns = (TextColumn("[bold]dsmc " + command), BarColumn(), MofNCompleteColumn(),
                TextColumn("blocks"), TimeElapsedColumn(), TextColumn("ETA"),
@@ -354,9 +250,10 @@ def _run_with_progress(command, config, replicas, out_dir, resume, workers, sche
             bar.update(task, completed=sum(state.values()))
 
         try:
-            return run_command(command, config, replicas=replicas, out=out_dir,
-                               resume=resume, workers=workers, scheduler=scheduler,
-                               local_cluster=local_cluster, progress=progress)
+            return run_measurement(command, plan, replicas=replicas, out=out_dir,
+                                   resume=resume, workers=workers, scheduler=scheduler,
+                                   local_cluster=local_cluster, progress=progress,
+                                   pilot_key_value=key)
         except KeyboardInterrupt:
             bar.stop()
             click.echo(f"interrupted; checkpoints are in {out_dir / 'checkpoints'}, continue "

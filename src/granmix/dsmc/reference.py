@@ -11,10 +11,13 @@ van Noije-Ernst first Sonine estimate of a_2, which the theory package does not 
 from __future__ import annotations
 
 import importlib
+import warnings
 
 import numpy as np
 
 from ..mixture import Mixture
+from ..theory.sonine import (FLAG_NEGATIVE_D, FLAG_SINGULAR, FLAG_UNSTABLE,
+                             FLAG_UNSTABLE_DIFFUSION)
 
 __all__ = ["sonine_a2_one_component", "cooling_rate_one_component",
            "self_diffusion_first_sonine", "theory_values"]
@@ -64,14 +67,24 @@ def _optional(module: str):
         raise
 
 
-def theory_values(mixture: Mixture) -> dict[str, float | None]:
+#: one word for a table cell, per reason D* is undefined (flags of
+#: :data:`granmix.theory.diffusion.FLAG_MEANINGS`, the reason that decides first:
+#: FLAG_UNSTABLE concerns D_p* and D'*, and makes D* undefined only for 0 < x_1 < 1)
+_FLAG_WORDS = ((FLAG_SINGULAR, "singular"), (FLAG_UNSTABLE_DIFFUSION, "unstable"),
+               (FLAG_NEGATIVE_D, "D*≤0"), (FLAG_UNSTABLE, "unstable"))
+
+
+def theory_values(mixture: Mixture) -> dict:
     """Theory predictions for a scalar mixture; ``None`` where the theory module is missing.
 
     Keys: ``temperature_ratio`` (gamma = T_1/T_2, Maxwellian approximation), ``zeta_star``,
-    ``D_star_first_sonine``, ``D_star_second_sonine`` (eq. 3.23 units).
+    ``D_star_first_sonine``, ``D_star_second_sonine`` (eq. 3.23 units), and ``undefined``:
+    for each value the theory leaves undefined (NaN, flagged), ``{"word": ..., "reason":
+    ...}`` with a one-word label for a table and the full reason
+    (:data:`granmix.theory.diffusion.FLAG_MEANINGS`). No warning is emitted.
     """
-    out: dict[str, float | None] = {"temperature_ratio": None, "zeta_star": None,
-                                    "D_star_first_sonine": None, "D_star_second_sonine": None}
+    out: dict = {"temperature_ratio": None, "zeta_star": None, "D_star_first_sonine": None,
+                 "D_star_second_sonine": None, "undefined": {}}
     hcs = _optional("granmix.theory.hcs")
     if hcs is not None:
         state = hcs.homogeneous_cooling_state(mixture)
@@ -79,6 +92,16 @@ def theory_values(mixture: Mixture) -> dict[str, float | None]:
         out["zeta_star"] = float(state.zeta_star)
     diff = _optional("granmix.theory.diffusion")
     if diff is not None:
-        out["D_star_first_sonine"] = float(diff.diffusion_coefficients(mixture, order=1).D_star)
-        out["D_star_second_sonine"] = float(diff.diffusion_coefficients(mixture, order=2).D_star)
+        for order, key in ((1, "D_star_first_sonine"), (2, "D_star_second_sonine")):
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", RuntimeWarning)
+                res = diff.diffusion_coefficients(mixture, order=order)
+            value = float(res.D_star)
+            out[key] = value
+            if not np.isfinite(value):
+                flags = int(res.flags)
+                bit, word = next(((b, w) for b, w in _FLAG_WORDS if flags & b),
+                                 (0, "undefined"))
+                out["undefined"][key] = {"word": word, "reason": diff.FLAG_MEANINGS.get(
+                    bit, "not defined by the theory")}
     return out

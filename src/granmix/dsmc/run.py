@@ -4,10 +4,24 @@ A replica (:func:`run_replica`) starts from Maxwellians at a common temperature,
 transient of ``transient`` nominal collisions per particle to reach the homogeneous cooling
 state (HCS), then ``blocks`` measurement blocks of reduced length ``block_length`` each
 (reduced time s = int nu_0 dt, nu_0 of eq. 3.24). Within a block the state is sampled every
-``sample_interval``; at every sample the per-species temperature T_i, the fourth moment
-(cumulant a_2), the mean-square displacement since the block start, the Green-Kubo integral
-<c(0).rho(S)> and the velocity autocorrelation <c(0).c(S)> are recorded. Estimates with error
-bars are computed from these series by :mod:`granmix.dsmc.measure`.
+``sample_interval``; at every sample the per-species temperature ratio T_i/T, the fourth
+moment (cumulant a_2), the mean-square displacement since the block start, the Green-Kubo
+integral <c(0).rho(S)>, the velocity autocorrelation <c(0).c(S)>, ln T(S)/T(0) and the
+physical time are recorded. Estimates with error bars are computed from these series by
+:mod:`granmix.dsmc.measure`; how long a run must be is decided by
+:mod:`granmix.dsmc.policy`.
+
+Time scaling (docs/dsmc.md, "Time scaling"): hard spheres have no time scale of their own, so
+multiplying every velocity by lambda and dividing the clock by lambda is an exact change of
+units. With ``time="scaled"`` (the default) the velocities are rescaled to T = 1 and the
+round-off drift of the centre of mass is removed at least every ``RENORMALIZE_INTERVAL``
+(0.5/nu_0), in the same pass as the measurement; positions stay in physical units, the clock
+restarts at every renormalization and the product of the scale factors is kept, so the
+physical time and ln T are exact. Nothing then depends on the block length: round-off cannot
+grow. With ``time="real"`` the blocks run without velocity rescaling (free cooling in real
+time, only the centre-of-mass drift is removed), as far as double precision allows; this is
+the independent check of the time map (:func:`granmix.dsmc.measure.diffusion`, the real-time
+estimator of eq. 4.1 with the measured T(t)).
 
 Reduced units used for the measurements (per species i, mixture temperature T):
 
@@ -27,8 +41,8 @@ sigma_12 = 1, m_2 = 1, m_1 = mass_ratio.
 
 Checkpoints are written atomically at block boundaries; a resumed replica reproduces the
 straight run bit for bit, because at a block boundary the whole state is the velocities,
-the kernel's counter-based random state (four integers) and the results so far (positions and
-clocks restart at zero).
+the kernel's counter-based random state (four integers) and the results so far (positions,
+clocks and scale factors restart at a block start).
 """
 
 from __future__ import annotations
@@ -48,9 +62,16 @@ from ..mixture import Mixture, ParameterError
 from . import _kernels as K
 
 __all__ = ["RunConfig", "ReplicaResult", "run_replica", "nominal_collision_frequency",
-           "SCHEMES", "replica_generator"]
+           "SCHEMES", "TIME_MODES", "RENORMALIZE_INTERVAL", "replica_generator"]
 
 SCHEMES = ("mixture", "tracer")
+TIME_MODES = ("scaled", "real")
+#: longest reduced time between two renormalizations (rescale to T = 1, remove the centre-of-
+#: mass drift); at most a factor exp(zeta* / 4) of round-off growth in between
+RENORMALIZE_INTERVAL = 0.5
+#: a real-time block stops (with an error) once T has fallen by this factor: below it the
+#: fourth moments and squared speeds approach the underflow of double precision
+REAL_TIME_FLOOR = 1e-200
 
 
 @dataclass(frozen=True)
@@ -76,6 +97,10 @@ class RunConfig:
         sampling interval inside a block.
     seed
         Root seed; replica k uses ``SeedSequence(seed).spawn(k + 1)[k]``.
+    time
+        ``"scaled"``: frequent exact renormalization (module docstring); ``"real"``: the
+        measurement blocks run in real time, without rescaling (the cross-check of the time
+        map; ``zeta* block_length`` must stay below about 450, see ``REAL_TIME_FLOOR``).
     """
 
     mixture: Mixture
@@ -86,6 +111,7 @@ class RunConfig:
     block_length: float = 10.0
     sample_interval: float = 0.5
     seed: int = 0
+    time: str = "scaled"
 
     def __post_init__(self) -> None:
         m = self.mixture
@@ -98,6 +124,8 @@ class RunConfig:
                 f"dimension must be 2 or 3 for DSMC (hard disks or spheres), got {int(m.dimension)}")
         if self.scheme not in SCHEMES:
             raise ParameterError(f"scheme must be one of {SCHEMES}, got {self.scheme!r}")
+        if self.time not in TIME_MODES:
+            raise ParameterError(f"time must be one of {TIME_MODES}, got {self.time!r}")
         if self.scheme == "tracer" and float(m.mole_fraction) != 0.0:
             raise ParameterError(
                 "the tracer scheme is the limit mole_fraction -> 0; got mole_fraction="
@@ -189,8 +217,9 @@ def nominal_collision_frequency(mixture: Mixture, scheme: str = "mixture") -> np
 
 
 def replica_generator(seed: int, replica: int) -> np.random.Generator:
-    """The replica's generator: child ``replica`` of ``SeedSequence(seed).spawn``."""
-    child = np.random.SeedSequence(seed).spawn(replica + 1)[replica]
+    """The replica's generator: child ``replica`` of ``SeedSequence(seed).spawn`` (built
+    directly from its spawn key, so a large index costs nothing)."""
+    child = np.random.SeedSequence(seed, spawn_key=(int(replica),))
     return np.random.Generator(np.random.PCG64(child))
 
 
@@ -216,6 +245,22 @@ class _System:
     vmax: np.ndarray = field(default_factory=lambda: np.zeros(2))
     clock: np.ndarray = field(default_factory=lambda: np.zeros(3))
     counts: np.ndarray = field(default_factory=lambda: np.zeros(2, dtype=np.int64))
+    # the time map since the block start (docs/dsmc.md, "Time scaling"): simulation velocities
+    # are exp(log_lam) times the physical ones (physical units: those of the block start; the
+    # logarithm, because the product of the scale factors grows like exp(zeta* s/2)), t_phys
+    # is the physical time elapsed before the current clock segment (inf beyond the range of
+    # double precision, in runs far longer than a real-time run could be), shift the
+    # centre-of-mass velocity measured at the last pass (removed at the next one), kin0 the
+    # energy at the block start
+    log_lam: float = 0.0
+    t_phys: float = 0.0
+    shift: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    kin0: float = 1.0
+
+    @property
+    def reduced_time(self) -> float:
+        """s = int nu_0 dt since the start of the replica."""
+        return float(self.clock[K.S])
 
     @property
     def n_temp(self) -> int:
@@ -349,34 +394,74 @@ def advance(sysm: _System, s_target: float, max_collisions: int = 2**62) -> bool
     return bool(reached)
 
 
-def sample(sysm: _System) -> dict[str, np.ndarray]:
-    """Measure at the current time (one pass); also refreshes the exact energy and speed bounds."""
-    sums = np.zeros((2, 6))
-    K.measure_pass(sysm.P, sysm.C0, sysm.d, sysm.off, sysm.clock[K.TAU], sysm.rho_factor,
-                   sysm.c_factor(), sums)
+def sample(sysm: _System, rescale: bool = False) -> dict[str, np.ndarray]:
+    """Measure at the current time and renormalize, in one pass (``_kernels.sample_pass``).
+
+    The measurement uses the velocities as they are. Then every position is streamed to now,
+    the clock restarts at zero, the centre-of-mass velocity of the previous pass is removed
+    (a Galilean shift: the collision process depends on relative velocities only) and, with
+    ``rescale=True``, the velocities are rescaled to T = 1. The time map of the block
+    (``lam``, ``t_phys``) is updated, the energy and speed bounds are set exactly from the new
+    velocities. Returns per species: ``temperature`` (T_i/T), ``a2``, ``msd`` (<rho^2>),
+    ``gk`` (<c0.rho>), ``vacf`` (<c0.c>) and ``count``; and ``log_temperature``
+    (ln T_phys/T_phys at the block start) and ``time`` (nu_0 t_phys since the block start,
+    nu_0 of the block start).
+    """
+    d = sysm.d
+    temp = list(sysm.temp_species)
+    t_w = sysm.temperature()
+    scale = 1.0 / math.sqrt(t_w) if rescale else 1.0
+    sums = np.zeros((2, K.WNEW + 3))
+    K.sample_pass(sysm.P, sysm.C0, d, sysm.off, sysm.clock[K.TAU], sysm.rho_factor,
+                  np.sqrt(sysm.masses / (2.0 * t_w)), sysm.shift, scale, sums)
+    with np.errstate(over="ignore"):
+        sysm.t_phys += float(np.exp(sysm.log_lam)) * float(sysm.clock[K.TAU])
+    sysm.log_lam += math.log(scale)
+    sysm.clock[K.TAU] = 0.0
     n = np.diff(sysm.off).astype(float)
+    kin = float(np.dot(sysm.masses[temp], sums[temp, K.W2NEW]))
+    sysm.clock[K.KIN] = kin
+    sysm.vmax[:] = np.sqrt(sums[:, K.WMAX2]) * (1 + 1e-12)
+    sysm.shift[:d] = sysm.masses[temp] @ sums[temp, K.WNEW:K.WNEW + d] / float(
+        np.dot(sysm.masses[temp], n[temp]))
     with np.errstate(invalid="ignore", divide="ignore"):
-        w2 = sums[:, 0] / n
+        c2 = sums[:, K.C2] / n
         out = {
-            "temperature": sysm.masses * w2 / sysm.d,
-            "a2": sysm.d * (sums[:, 1] / n) / ((sysm.d + 2) * w2 * w2) - 1.0,
-            "msd": sums[:, 2] / n,
-            "gk": sums[:, 3] / n,
-            "vacf": sums[:, 4] / n,
+            "temperature": c2 * sysm.n_temp / sums[temp, K.C2].sum(),
+            "a2": d * (sums[:, K.C4] / n) / ((d + 2) * c2 * c2) - 1.0,
+            "msd": sums[:, K.RHO2] / n,
+            "gk": sums[:, K.C0RHO] / n,
+            "vacf": sums[:, K.C0C] / n,
             "count": n,
         }
-    for i in range(2):
-        sysm.vmax[i] = math.sqrt(sums[i, 5]) * (1 + 1e-12) if n[i] else 0.0
-    sysm.clock[K.KIN] = sysm.exact_kin()
+    out["log_temperature"] = math.log(kin / sysm.kin0) - 2.0 * sysm.log_lam
+    out["time"] = sysm.s_coeff * math.sqrt(sysm.kin0) * sysm.t_phys
     return out
+
+
+def advance_and_sample(sysm: _System, s_target: float, rescale: bool) -> dict[str, np.ndarray]:
+    """Advance to ``s_target`` with a renormalizing pass at least every
+    ``RENORMALIZE_INTERVAL``; returns the measurement of the last pass (:func:`sample`)."""
+    s_now = float(sysm.clock[K.S])
+    steps = max(1, int(math.ceil((s_target - s_now) / RENORMALIZE_INTERVAL - 1e-9)))
+    for j in range(1, steps + 1):
+        advance(sysm, s_target if j == steps else s_now + (s_target - s_now) * j / steps)
+        obs = sample(sysm, rescale)
+        if not rescale and obs["log_temperature"] < math.log(REAL_TIME_FLOOR):
+            raise ParameterError(
+                f"time='real': the temperature fell by exp({obs['log_temperature']:.0f}) "
+                "within one block, beyond what double precision keeps; use a shorter "
+                "block_length (zeta* block_length below about 450) or time='scaled'")
+    return obs
 
 
 def remove_mean_velocity(sysm: _System) -> None:
     """Subtract the centre-of-mass velocity of the temperature-defining particles from all.
 
     The HCS has u = 0. Collisions conserve momentum only to round-off, and rescaling to
-    T_w = 1 amplifies that round-off by exp(zeta* L/2) per block, so without this correction
-    a spurious collective drift would grow to the thermal speed after ~15 blocks.
+    T_w = 1 amplifies that round-off by exp(zeta* s/2) over a reduced time s; the passes of
+    :func:`sample` remove it every ``RENORMALIZE_INTERVAL``, this exact removal is done at
+    every block start.
     """
     mom = np.zeros(sysm.d)
     mass = 0.0
@@ -387,15 +472,33 @@ def remove_mean_velocity(sysm: _System) -> None:
     sysm.P[:, :sysm.d] -= mom / mass
 
 
-def start_block(sysm: _System) -> None:
-    """Remove the mean velocity, rescale to T_w = 1, restart positions and clock at zero,
-    store c(0) (block start)."""
-    remove_mean_velocity(sysm)
-    sysm.refresh_bounds()
-    scale = 1.0 / math.sqrt(sysm.temperature())
+def _restart_block(sysm: _System, scale: float) -> None:
+    """Scale the velocities, restart positions, clocks and the time map (r = 0, tau = 0,
+    log_lam = 0), store c(0)."""
     sysm.clock[K.TAU] = 0.0
     K.start_block(sysm.P, sysm.C0, sysm.d, sysm.off, scale, np.sqrt(sysm.masses / 2.0))
     sysm.refresh_bounds()
+    sysm.log_lam = 0.0
+    sysm.t_phys = 0.0
+    sysm.shift[:] = 0.0
+    sysm.kin0 = float(sysm.clock[K.KIN])
+
+
+def block_start_vacf(sysm: _System) -> np.ndarray:
+    """<c(0).c(0)> per species at a block start (NaN for an empty species)."""
+    n = np.diff(sysm.off).astype(float)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.array([np.einsum("ij,ij->", sysm.C0[sysm.off[i]:sysm.off[i + 1]],
+                                   sysm.C0[sysm.off[i]:sysm.off[i + 1]]) / n[i]
+                         for i in range(2)])
+
+
+def start_block(sysm: _System) -> None:
+    """Remove the mean velocity, rescale to T_w = 1, restart positions, clocks and the time
+    map at zero, store c(0) (block start)."""
+    remove_mean_velocity(sysm)
+    sysm.refresh_bounds()
+    _restart_block(sysm, 1.0 / math.sqrt(sysm.temperature()))
 
 
 @dataclass(frozen=True)
@@ -403,10 +506,11 @@ class ReplicaResult:
     """Raw measurements of one replica (arrays indexed [block, sample, species]).
 
     ``sample_s`` are the reduced lags S_k = k * sample_interval, k = 1..K, inside a block.
-    ``temperature`` is T_i in units of the mixture temperature at the block start;
-    ``log_temperature`` is ln(T(S_k)/T(0)) of the mixture temperature (for zeta*).
-    ``transient_*`` are T_i/T and a_2 sampled during the transient, at reduced times
-    ``transient_s``.
+    ``temperature`` is T_i/T (T the mixture temperature at the same time);
+    ``log_temperature`` is ln(T(S_k)/T(0)) of the mixture temperature (for zeta*) and
+    ``time`` the physical time since the block start times nu_0 at the block start
+    ([block, sample]); ``vacf0`` is <c(0).c(0)> per block and species. ``transient_*`` are
+    T_i/T and a_2 sampled during the transient, at reduced times ``transient_s``.
     """
 
     config: dict
@@ -420,6 +524,7 @@ class ReplicaResult:
     temperature: np.ndarray
     a2: np.ndarray
     log_temperature: np.ndarray
+    time: np.ndarray
     transient_s: np.ndarray
     transient_temperature: np.ndarray
     transient_a2: np.ndarray
@@ -432,7 +537,8 @@ class ReplicaResult:
 
 
 _ARRAY_FIELDS = ("sample_s", "msd", "gk", "vacf", "vacf0", "temperature", "a2",
-                 "log_temperature", "transient_s", "transient_temperature", "transient_a2")
+                 "log_temperature", "time", "transient_s", "transient_temperature",
+                 "transient_a2")
 
 
 def _save_checkpoint(path: str, sysm: _System, meta: dict, series: dict[str, list]) -> None:
@@ -456,8 +562,9 @@ def _load_checkpoint(path: str, config: RunConfig, replica: int):
     return meta, arrays
 
 
-_SERIES = ("msd", "gk", "vacf", "vacf0", "temperature", "a2", "log_temperature",
+_SERIES = ("msd", "gk", "vacf", "vacf0", "temperature", "a2", "log_temperature", "time",
            "transient_s", "transient_temperature", "transient_a2")
+_BLOCK_SERIES = ("msd", "gk", "vacf", "temperature", "a2", "log_temperature", "time")
 
 
 def run_replica(config: RunConfig, replica: int = 0, checkpoint: str | None = None,
@@ -486,21 +593,15 @@ def run_replica(config: RunConfig, replica: int = 0, checkpoint: str | None = No
             series[k] = list(arrays[k])
         # the stored velocities are already those of a block start: rebuild the derived state
         # exactly as start_block left it (scale 1.0 is exact), without rescaling again
-        sysm.clock[K.TAU] = 0.0
-        K.start_block(sysm.P, sysm.C0, sysm.d, sysm.off, 1.0, np.sqrt(sysm.masses / 2.0))
-        sysm.refresh_bounds()
+        _restart_block(sysm, 1.0)
     else:
-        # transient: Maxwellian start -> HCS, sampled every sample_interval
-        nu = nominal_collision_frequency(config.mixture, config.scheme)
-        nu_min = float(np.min(nu[np.array(species_counts(
-            config.mixture, config.scheme, int(config.particles))) > 0]))
-        s_transient = config.transient / nu_min
+        # transient: Maxwellian start -> HCS, sampled (and renormalized) every sample_interval
+        s_transient = transient_reduced_time(config)
         n_tr = max(1, int(math.ceil(s_transient / config.sample_interval)))
         for k in range(1, n_tr + 1):
-            advance(sysm, min(k * config.sample_interval, s_transient))
-            obs = sample(sysm)
+            obs = advance_and_sample(sysm, min(k * config.sample_interval, s_transient), True)
             series["transient_s"].append(float(sysm.clock[K.S]))
-            series["transient_temperature"].append(obs["temperature"] / sysm.temperature())
+            series["transient_temperature"].append(obs["temperature"])
             series["transient_a2"].append(obs["a2"])
         start_block(sysm)
         meta["block"] = 0
@@ -508,18 +609,15 @@ def run_replica(config: RunConfig, replica: int = 0, checkpoint: str | None = No
             _save_checkpoint(checkpoint, sysm, meta, series)
     if progress:
         progress(meta["block"] + 1, total)
+    rescale = config.time == "scaled"
     for b in range(meta["block"], config.blocks):
         s0 = float(sysm.clock[K.S])
-        kin0 = float(sysm.clock[K.KIN])
-        vacf0 = sample(sysm)["vacf"]
-        rows = {k: [] for k in ("msd", "gk", "vacf", "temperature", "a2", "log_temperature")}
+        vacf0 = block_start_vacf(sysm)
+        rows: dict[str, list] = {k: [] for k in _BLOCK_SERIES}
         for k in range(1, K_s + 1):
-            advance(sysm, s0 + k * config.sample_interval)
-            obs = sample(sysm)
-            for key in ("msd", "gk", "vacf", "a2"):
+            obs = advance_and_sample(sysm, s0 + k * config.sample_interval, rescale)
+            for key in _BLOCK_SERIES:
                 rows[key].append(obs[key])
-            rows["temperature"].append(obs["temperature"] / sysm.temperature(kin0))
-            rows["log_temperature"].append(math.log(sysm.clock[K.KIN] / kin0))
         for key, val in rows.items():
             series[key].append(np.array(val))
         series["vacf0"].append(vacf0)
@@ -534,10 +632,15 @@ def run_replica(config: RunConfig, replica: int = 0, checkpoint: str | None = No
         config=config.as_dict(), replica=replica,
         species_counts=tuple(int(x) for x in np.diff(sysm.off)),
         sample_s=config.sample_interval * np.arange(1, K_s + 1),
-        msd=arr["msd"], gk=arr["gk"], vacf=arr["vacf"], vacf0=arr["vacf0"],
-        temperature=arr["temperature"], a2=arr["a2"], log_temperature=arr["log_temperature"],
-        transient_s=arr["transient_s"], transient_temperature=arr["transient_temperature"],
-        transient_a2=arr["transient_a2"],
+        **{k: arr[k] for k in _SERIES},
         collisions=int(sysm.counts[0]), candidates=int(sysm.counts[1]),
         reduced_time=float(sysm.clock[K.S]),
     )
+
+
+def transient_reduced_time(config: RunConfig) -> float:
+    """The transient of ``config`` in reduced time: ``transient`` nominal collisions per
+    particle of the species that collides least (:func:`nominal_collision_frequency`)."""
+    nu = nominal_collision_frequency(config.mixture, config.scheme)
+    present = np.array(species_counts(config.mixture, config.scheme, int(config.particles))) > 0
+    return config.transient / float(np.min(nu[present]))

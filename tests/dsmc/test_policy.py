@@ -1,0 +1,84 @@
+"""The run-length policy: a pilot measures the relaxation and correlation times, the plan
+follows from them unless the user overrides (issue: DSMC right in every regime, item 2)."""
+
+from functools import lru_cache
+
+import pytest
+
+from granmix.mixture import Mixture, ParameterError
+from granmix.dsmc import policy
+
+HEAVY = Mixture.create(3, 0.0, 5.0, 0.5, alpha=0.5)
+
+
+@lru_cache(maxsize=None)
+def heavy_pilot():
+    return policy.run_pilot(HEAVY, "tracer", (0,), seed=5, particles=3000)
+
+
+def test_pilot_measures_the_slow_heavy_tracer():
+    """mu = 5 tracer: velocity correlation time ~16-18/nu_0 (D* = gamma tau, D* ~ 330,
+    T1/T2 ~ 21) and a temperature that relaxes over several 1/nu_0."""
+    p = heavy_pilot()
+    tau = p.correlation_time
+    assert tau["resolved"] and 13 < tau["value"] < 22, tau
+    assert p.relaxation_times["temperature_ratio"] > 2
+    assert p.stationary_after >= policy.TRANSIENT_RELAXATIONS * p.relaxation_time - 1e-9
+    assert 1.1 < p.zeta_star < 1.2 and not p.notes
+
+
+def test_plan_follows_the_pilot():
+    p = heavy_pilot()
+    plan = policy.plan_run(HEAVY, "tracer", (0,), particles=10_000, replicas=2, pilot=p)
+    c = plan.choices
+    tau = p.correlation_time["value"]
+    assert c["block_length"]["source"] == "policy"
+    assert c["window"]["start_correlation_times"] >= policy.WINDOW_MARGIN * 10 - 1e-9
+    assert c["block_length"]["correlation_times"] == pytest.approx(plan.config.block_length / tau)
+    assert c["transient"]["correlation_times"] >= 10 - 1e-9
+    assert c["transient"]["relaxation_times"] >= policy.TRANSIENT_RELAXATIONS - 1e-9
+    assert plan.config.blocks * 2 >= 10 and plan.config.samples_per_block % 4 == 0
+    assert plan.config.time == "scaled"
+
+
+def test_user_values_override_and_are_recorded():
+    p = heavy_pilot()
+    plan = policy.plan_run(HEAVY, "tracer", (0,), particles=10_000, pilot=p, block_length=40.0,
+                           transient=30.0, blocks=3, sample_interval=0.25)
+    c = plan.choices
+    assert (plan.config.block_length, plan.config.transient, plan.config.blocks,
+            plan.config.sample_interval) == (40.0, 30.0, 3, 0.25)
+    assert {c[k]["source"] for k in ("block_length", "transient", "blocks",
+                                     "sample_interval")} == {"user"}
+    assert c["window"]["start_correlation_times"] < 2  # recorded: far too short
+
+
+def test_long_blocks_are_sampled_coarser():
+    p = heavy_pilot()
+    plan = policy.plan_run(HEAVY, "tracer", (0,), particles=10_000, pilot=p,
+                           block_length=2000.0)
+    assert plan.config.samples_per_block <= policy.MAX_SAMPLES
+    assert plan.config.samples_per_block * plan.config.sample_interval == pytest.approx(2000.0)
+
+
+@pytest.mark.parametrize("kw, message", [
+    (dict(block_length=-1.0), r"block_length must be a finite number in \(0, inf\)"),
+    (dict(block_length=float("nan")), r"block_length must be a finite number"),
+    (dict(transient=-2.0), r"transient must be a finite number in \[0, inf\)"),
+    (dict(blocks=0), r"blocks must be an integer >= 1"),
+    (dict(replicas=1.5), r"replicas must be an integer >= 1"),
+    (dict(collisions_per_particle=0.0), r"collisions_per_particle must be a finite number"),
+    (dict(time="sideways"), r"time must be one of"),
+])
+def test_bad_run_length_options_name_the_parameter(kw, message):
+    with pytest.raises(ParameterError, match=message):
+        policy.plan_run(HEAVY, "tracer", (0,), particles=1000, pilot=heavy_pilot(), **kw)
+
+
+def test_hcs_plan_without_a_tagged_species():
+    mix = Mixture.create(3, 0.5, 4.0, alpha=0.7)
+    p = policy.run_pilot(mix, "mixture", None, seed=1, particles=2000)
+    assert p.correlation_time is None
+    plan = policy.plan_run(mix, "mixture", None, particles=2000, pilot=p)
+    assert plan.config.block_length >= policy.HCS_MIN_BLOCK_LENGTH
+    assert "correlation_times" not in plan.choices["block_length"]
