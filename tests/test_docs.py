@@ -8,7 +8,7 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 
 
-@pytest.mark.parametrize("path", ["README.md", "docs/theory.md"])
+@pytest.mark.parametrize("path", ["README.md", "docs/theory.md", "docs/dsmc.md"])
 def test_markdown_examples(path):
     result = doctest.testfile(str(ROOT / path), module_relative=False,
                               optionflags=doctest.ELLIPSIS | doctest.NORMALIZE_WHITESPACE)

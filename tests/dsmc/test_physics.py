@@ -13,7 +13,6 @@ import numpy as np
 import pytest
 
 from granmix.mixture import Mixture
-from granmix.dsmc import measure
 from granmix.dsmc.reference import (cooling_rate_one_component, self_diffusion_first_sonine,
                                     sonine_a2_one_component)
 from .conftest import measured

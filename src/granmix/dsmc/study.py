@@ -21,8 +21,6 @@ import hashlib
 import json
 import time
 from pathlib import Path
-from typing import Callable
-
 import numpy as np
 
 from .. import __version__
@@ -98,20 +96,13 @@ def read_pilot(path: Path, key: str) -> Pilot | None:
     return None
 
 
-def plan_measurement(command: str, mixture: Mixture, *, particles: int = 100_000,
-                     replicas: int = 2, seed: int = 0, time: str = "scaled",
-                     block_length: float | None = None, transient: float | None = None,
-                     sample_interval: float | None = None, blocks: int | None = None,
-                     collisions_per_particle: float | None = None, pilot: Pilot | None = None,
-                     pilot_particles: int = PILOT_PARTICLES,
-                     progress: Callable[[str], None] | None = None) -> Plan:
-    """Pilot and run length of ``command`` (see :func:`granmix.dsmc.policy.plan_run`)."""
+def plan_measurement(command: str, mixture: Mixture, **options) -> Plan:
+    """Pilot and run length of ``command``: :func:`granmix.dsmc.policy.plan_run` for the
+    scheme and tagged species of the command; ``options`` are its keyword arguments
+    (``particles``, ``replicas``, ``seed``, ``time``, the run-length overrides, ``pilot``,
+    ``pilot_particles``, ``progress``)."""
     spec = COMMANDS[command]
-    return plan_run(mixture, spec["scheme"], spec["species"], particles=particles,
-                    replicas=replicas, seed=seed, time=time, block_length=block_length,
-                    transient=transient, sample_interval=sample_interval, blocks=blocks,
-                    collisions_per_particle=collisions_per_particle, pilot=pilot,
-                    pilot_particles=pilot_particles, progress=progress)
+    return plan_run(mixture, spec["scheme"], spec["species"], **options)
 
 
 def _to_jsonable(x):
