@@ -1,17 +1,20 @@
-"""Markdown table of the shipped paper-scale DSMC points against the Sonine approximations.
+"""Markdown table of the shipped full-scale DSMC points against the Sonine approximations.
 
-Usage: PYTHONPATH=src python tools/dsmc_reference_table.py [DIR]   (default: the shipped points)
+Usage: PYTHONPATH=src python tools/dsmc_reference_table.py [DIR] [--previous DIR2]
+(default DIR: the shipped points; DIR2: the points of an earlier version, matched by their
+physics, to add a column with the change).
 
-For every point: DSMC D* (± one standard error, 2 replicas x 2 blocks) and the theory D* in
-the first and second Sonine approximations (closed forms), at order N = 6 (quadrature
-engine, Maxwellian reference) and at N = 6 around the HCS with fourth cumulants; the last
-columns are the relative deviations of N = 2 and N = 6 from DSMC.
+For every point: DSMC D* (± one standard error over >= 10 blocks), its velocity-correlation
+time tau (this run's VACF) and where the fitting window starts in units of tau, and the
+theory D* in the first and second Sonine approximations (closed forms), at order N = 6
+(quadrature engine, Maxwellian reference) and at N = 6 around the HCS with fourth cumulants;
+the last columns are the relative deviations of N = 2 and N = 6 from DSMC.
 """
 
 from __future__ import annotations
 
+import argparse
 import json
-import sys
 import warnings
 from pathlib import Path
 
@@ -22,6 +25,8 @@ from granmix.figures.dsmc_points import SHIPPED_DIR
 from granmix.figures.tracer import tracer_diffusion
 from granmix.theory.diffusion import self_diffusion_coefficient
 from granmix.theory.sonine_n import sonine_solution
+
+PHYSICS = ("kind", "dimension", "mass_ratio", "diameter_ratio", "alpha_22", "alpha_12")
 
 
 def theory(req: dict) -> tuple[float, float, float, float]:
@@ -41,25 +46,55 @@ def theory(req: dict) -> tuple[float, float, float, float]:
     return first, second, n6, n6c
 
 
+def _physics(req: dict) -> tuple:
+    return tuple(req[k] for k in PHYSICS)
+
+
+def _label(r: dict) -> str:
+    if r["kind"] == "self":
+        return f"self d={r['dimension']} α={r['alpha_12']:g}"
+    return (f"tracer d={r['dimension']} μ={r['mass_ratio']:g} ω={r['diameter_ratio']:g} "
+            f"α22={r['alpha_22']:g} α12={r['alpha_12']:g}")
+
+
 def main() -> None:
-    folder = Path(sys.argv[1]) if len(sys.argv) > 1 else SHIPPED_DIR
+    ap = argparse.ArgumentParser()
+    ap.add_argument("folder", nargs="?", default=str(SHIPPED_DIR))
+    ap.add_argument("--previous", default=None,
+                    help="folder of an earlier version's points (old record format)")
+    args = ap.parse_args()
+    previous = {}
+    if args.previous:
+        for path in Path(args.previous).glob("*.json"):
+            p = json.loads(path.read_text())
+            previous[_physics(p["request"])] = (p["value"], p["error"])
     rows = []
-    for path in sorted(folder.glob("*.json")):
+    for path in sorted(Path(args.folder).glob("*.json")):
         p = json.loads(path.read_text())
         r = p["request"]
-        label = (f"self d={r['dimension']} α={r['alpha_12']:g}" if r["kind"] == "self" else
-                 f"tracer d={r['dimension']} μ={r['mass_ratio']:g} ω={r['diameter_ratio']:g} "
-                 f"α22={r['alpha_22']:g} α12={r['alpha_12']:g}")
-        rows.append((r["kind"], r["dimension"], r["mass_ratio"], r["alpha_12"], label,
-                     p["value"], p["error"], p["wall_s"], *theory(r)))
-    rows.sort()
-    print("| point | DSMC D* | first | second | N = 6 | N = 6, cumulant ref. | (N=2 − DSMC)/DSMC | "
-          "(N=6 − DSMC)/DSMC | wall |")
-    print("|---|---|---|---|---|---|---|---|---|")
-    for *_, label, v, e, wall, f1, f2, f6, f6c in rows:
-        print(f"| {label} | {v:.4f} ± {e:.4f} | {f1:.4f} | {f2:.4f} | {f6:.4f} | {f6c:.4f} | "
-              f"{100 * (f2 - v) / v:+.2f} % | {100 * (f6 - v) / v:+.2f} % | {wall:.0f} s |")
-    print(f"\n{len(rows)} points, {sum(r[7] for r in rows) / 60:.1f} min of wall time in all.")
+        rl = p["run_length"]
+        rows.append((r["kind"], r["dimension"], r["mass_ratio"], r["alpha_22"], r["alpha_12"],
+                     _label(r), p["value"], p["error"], rl["correlation_time"],
+                     rl["window_start_correlation_times"], p["wall_s"],
+                     previous.get(_physics(r)), *theory(r)))
+    rows.sort(key=lambda x: x[:5])
+    head = ("| point | DSMC D* | τ ν₀ | window start / τ | first | second | N = 6 | "
+            "N = 6, cumulant ref. | (N=2 − DSMC)/DSMC | (N=6 − DSMC)/DSMC |")
+    sep = "|---" * 10 + "|"
+    if previous:
+        head += " previous version | change |"
+        sep += "---|---|"
+    print(head)
+    print(sep)
+    for *_, label, v, e, tau, start, wall, prev, f1, f2, f6, f6c in rows:
+        line = (f"| {label} | {v:.4f} ± {e:.4f} | {tau:.3g} | {start:.1f} | {f1:.4f} | "
+                f"{f2:.4f} | {f6:.4f} | {f6c:.4f} | {100 * (f2 - v) / v:+.2f} % | "
+                f"{100 * (f6 - v) / v:+.2f} % |")
+        if previous:
+            line += (f" {prev[0]:.4f} ± {prev[1]:.4f} | {100 * (v - prev[0]) / prev[0]:+.2f} % |"
+                     if prev else " — | — |")
+        print(line)
+    print(f"\n{len(rows)} points, {sum(r[10] for r in rows) / 60:.1f} min of wall time in all.")
 
 
 if __name__ == "__main__":

@@ -12,27 +12,37 @@ from granmix.figures import dsmc_points as dp
 
 def _req(**kw):
     fields = {"dimension": 3, "alpha_11": 0.5, "alpha_22": 0.5, "alpha_12": 0.5,
-              **dp.run_length(True), **kw}
+              "scale": "quick", **kw}
     return dp.DSMCRequest("self", **fields)
 
 
-def test_key_depends_on_parameters_run_length_and_seed():
+def _record(req, value, error, **extra):
+    return {"key": req.key(), "request": dp.asdict(req), "value": value, "error": error,
+            "wall_s": 0.0, "status": "converged", **extra}
+
+
+def test_key_depends_on_physics_scale_and_policy_version_only(monkeypatch):
     base = _req()
     assert base.key() == _req().key()
-    for change in ({"particles": 40_000}, {"blocks": 7}, {"seed": 1}, {"replicas": 3}):
+    for change in ({"alpha_12": 0.6}, {"dimension": 2}, {"scale": "full"}, {"kind": "tracer"}):
         assert replace(base, **change).key() != base.key()
-    assert replace(base, alpha_12=0.6).key() != base.key()
+    import granmix.dsmc.policy as policy
+
+    key = base.key()
+    monkeypatch.setattr(policy, "POLICY_VERSION", policy.POLICY_VERSION + 1)
+    assert base.key() != key  # a new run-length policy: new points
     with pytest.raises(ValueError, match="kind must be"):
         dp.DSMCRequest("nonsense", 3)
+    with pytest.raises(ValueError, match="scale must be one of"):
+        dp.DSMCRequest("self", 3, scale="huge")
 
 
 def test_cache_round_trip_is_instant_and_exact(tmp_path):
     req = _req()
     path = tmp_path / "dsmc" / f"{req.key()}.json"
-    dp.atomic_write_json(path, {"key": req.key(), "request": dp.asdict(req), "value": 1.25,
-                                 "error": 0.01, "wall_s": 12.0})
+    dp.atomic_write_json(path, _record(req, 1.25, 0.01))
     hit = dp.measure_diffusion(req, tmp_path)  # no simulation needed: cache hit
-    assert (hit.value, hit.error, hit.source) == (1.25, 0.01, "cache")
+    assert (hit.value, hit.error, hit.source, hit.converged) == (1.25, 0.01, "cache", True)
     assert not list(path.parent.glob("*.tmp"))
 
 
@@ -42,18 +52,15 @@ def test_foreign_or_corrupt_cache_files_are_ignored(tmp_path):
     path.parent.mkdir(parents=True)
     path.write_text("{ truncated")
     assert dp.read_cached(tmp_path, req) is None
-    other = replace(req, seed=99)
-    path.write_text(json.dumps({"key": req.key(), "request": dp.asdict(other), "value": 1,
-                                "error": 0, "wall_s": 0}))
+    other = replace(req, alpha_12=0.9)
+    path.write_text(json.dumps({**_record(req, 1, 0), "request": dp.asdict(other)}))
     assert dp.read_cached(tmp_path, req) is None
 
 
 def test_ratio_series_propagates_errors(tmp_path):
     ref, pt = _req(alpha_11=1.0, alpha_22=1.0, alpha_12=1.0), _req()
     for r, v, e in ((ref, 2.0, 0.02), (pt, 3.0, 0.06)):
-        dp.atomic_write_json(tmp_path / "dsmc" / f"{r.key()}.json",
-                              {"key": r.key(), "request": dp.asdict(r), "value": v,
-                               "error": e, "wall_s": 0.0})
+        dp.atomic_write_json(tmp_path / "dsmc" / f"{r.key()}.json", _record(r, v, e))
     val, err = dp.ratio_series([pt], ref, tmp_path)
     assert val[0] == pytest.approx(1.5)
     assert err[0] == pytest.approx(1.5 * (0.02**2 + 0.01**2) ** 0.5)
@@ -84,9 +91,8 @@ def test_hcs_cumulants_against_dsmc(tmp_path):
     from granmix.modified_sonine import hcs_with_cumulants
 
     m = Mixture.create(3, 0.2, 4.0, 1.0, alpha=0.5)
-    lengths = dict(particles=100_000, transient=30.0, blocks=8, block_length=10.0,
-                   sample_interval=0.5, replicas=2)
-    r = dp.measure_hcs_cumulants(m, lengths, tmp_path)
+    r = dp.measure_hcs_cumulants(m, particles=100_000, replicas=2, cache_dir=tmp_path)
+    assert r["status"] == "converged"
     h = hcs_with_cumulants(m)
     g, g_err = r["temperature_ratio"]
     # the cumulant-corrected gamma is closer to DSMC than the Maxwellian one
@@ -96,8 +102,8 @@ def test_hcs_cumulants_against_dsmc(tmp_path):
         assert abs(r[key][0] / theory - 1) < 0.2
 
 
-def _paper_scale_requests(monkeypatch):
-    """Every DSMC request of a full (paper-scale) `granmix reproduce`, without running it."""
+def _full_run_requests(monkeypatch):
+    """Every DSMC request of a full `granmix reproduce`, without running it."""
     import granmix.figures.convergence as convergence
     from granmix.figures.reproduce import GROUPS
 
@@ -114,16 +120,39 @@ def _paper_scale_requests(monkeypatch):
     return list(dict.fromkeys(seen))
 
 
-def test_every_paper_scale_point_is_shipped(monkeypatch):
-    """The full `granmix reproduce` reads all its DSMC points from the shipped results."""
-    requests = _paper_scale_requests(monkeypatch)
+def test_every_full_run_point_is_shipped_and_meets_the_policy(monkeypatch):
+    """The full `granmix reproduce` reads all its DSMC points from the shipped results, and
+    each of them is a result by the run-length policy it was measured with: converged by
+    its own diagnostics (which include no drift over the blocks), >= 10 blocks, the window
+    >= 10 correlation times (of its own VACF) into a block, a transient of >= 10 pilot
+    correlation times and >= 15 pilot relaxation times (where the pilot resolved one), run
+    at the full scale, with estimator, kernel version and policy version recorded."""
+    from granmix.dsmc.measure import MIN_BLOCKS, WINDOW_START
+    from granmix.dsmc.policy import POLICY_VERSION, TRANSIENT_RELAXATIONS
+
+    requests = _full_run_requests(monkeypatch)
     assert len(requests) >= 30
-    assert {r.particles for r in requests} == {2_000_000}
+    assert {r.scale for r in requests} == {"full"}
     for req in requests:
         point = dp.read_shipped(req)
         assert point is not None, f"no shipped point for {req}"
-        assert point.source == "shipped"
-        assert 0 < point.error < 5e-3 * abs(point.value), point
+        assert point.source == "shipped" and point.converged, point
+        rec = point.record
+        rl = rec["run_length"]
+        where = f"{req}: {rl}"
+        assert rec["reasons"] == [], where
+        assert rl["policy_version"] == POLICY_VERSION, where
+        assert rl["blocks"] >= MIN_BLOCKS and rec["blocks"] == rl["blocks"], where
+        assert rl["window_start_correlation_times"] >= WINDOW_START, where
+        s_tr = rl["transient_reduced_time"]
+        assert s_tr >= WINDOW_START * rec["pilot_correlation_time"]["value"] - 1e-9, where
+        assert rl["transient_correlation_times"] >= 0.9 * WINDOW_START, where  # own VACF
+        if rl["transient_relaxation_times"] is not None:
+            assert rl["transient_relaxation_times"] >= TRANSIENT_RELAXATIONS - 1e-9, where
+        assert rec["particles"] == dp.SCALES["full"]["particles"], where
+        assert rec["replicas"] == dp.SCALES["full"]["replicas"], where
+        assert rec["estimator"] == "msd" and rec["kernel_version"] >= 3, where
+        assert 0 < point.error < 2e-3 * abs(point.value), point
 
 
 def test_shipped_points_are_used_unless_switched_off(tmp_path):
@@ -138,3 +167,14 @@ def test_shipped_points_are_used_unless_switched_off(tmp_path):
         assert dp._use_shipped is False
     finally:
         dp.use_shipped(True)
+
+
+def test_a_point_that_is_not_converged_is_marked_in_the_figure_note(tmp_path):
+    req = _req()
+    dp.atomic_write_json(tmp_path / "dsmc" / f"{req.key()}.json",
+                         {**_record(req, 1.0, 0.01), "status": "not converged",
+                          "reasons": ["blocks too short"]})
+    dp.describe_run("quick")  # reset the counters
+    point = dp.measure_diffusion(req, tmp_path)
+    assert not point.converged
+    assert "1 NOT CONVERGED" in dp.describe_run("quick")

@@ -28,13 +28,14 @@ __all__ = ["reproduce_command", "segregation_command", "commands"]
 @click.option("--only", "only", multiple=True, metavar="FIG",
               help="Only this figure (name like fig04_D_alpha or number 4); repeatable.")
 @click.option("--recompute-dsmc", is_flag=True,
-              help="Run the paper-scale DSMC points instead of reading the shipped ones "
-                   "(about an hour on 2 cores; resumable).")
+              help="Run the full-scale DSMC points instead of reading the shipped ones "
+                   "(about 1.5 h on 2 cores; resumable).")
 def reproduce_command(quick: bool, out_dir: str, only: tuple[str, ...], recompute_dsmc: bool):
     """Regenerate the paper's figures: PNG, PDF, CSV of every curve, and index.html.
 
-    Without --quick the DSMC points are at paper scale (N = 2x10^6); the ones computed by
-    granmix are shipped with it and read unless --recompute-dsmc is given.
+    Without --quick the DSMC points are at full scale (N = 5x10^5 per species, run length
+    from the measured correlation times); the ones computed by granmix are shipped with it
+    and read unless --recompute-dsmc is given.
     """
     from . import figure_by_name
     from .dsmc_points import use_shipped

@@ -19,7 +19,7 @@ from ..convergence import convergence_table
 from ..mixture import Mixture
 from . import style
 from .base import FigureSpec, curve, put_curve
-from .dsmc_points import DSMCRequest, describe_run, measure_diffusion, run_length
+from .dsmc_points import DSMCRequest, describe_run, measure_diffusion, scale_for
 
 ALPHA = 0.5
 
@@ -48,7 +48,7 @@ def max_order(quick: bool) -> int:
 def compute(quick: bool, dsmc_cache: Path | None = None) -> dict:
     """Sonine sequences N = 1..max_order(quick) of every case and the DSMC values."""
     orders = np.arange(1, max_order(quick) + 1)
-    lengths = run_length(quick)
+    scale = scale_for(quick)
     data: dict = {}
     for case, (mix, req) in CASES.items():
         with warnings.catch_warnings():
@@ -60,11 +60,11 @@ def compute(quick: bool, dsmc_cache: Path | None = None) -> dict:
                         D_prime_star=t.D_prime_star, D_prime_ratio=t.ratio("D_prime_star"))
         put_curve(data, f"{case}, Sonine", **cols, condition=t.condition)
         if req is not None:
-            p = measure_diffusion(DSMCRequest(**req, **lengths), dsmc_cache)
+            p = measure_diffusion(DSMCRequest(**req, scale=scale), dsmc_cache)
             first = t.D_star[0]
             put_curve(data, f"{case}, DSMC", D_star=[p.value], D_star_error=[p.error],
                       D_ratio=[p.value / first], D_ratio_error=[p.error / first])
-    data["dsmc_status"] = np.array(describe_run(lengths))
+    data["dsmc_status"] = np.array(describe_run(scale))
     return data
 
 

@@ -1,18 +1,25 @@
-"""DSMC points of Figs. 1-3 behind one adapter, with an atomic on-disk cache.
+"""DSMC points of Figs. 1-3 and 16 behind one adapter, with an atomic on-disk cache.
 
 The figures never talk to the simulation code directly: they build :class:`DSMCRequest`
-objects and call :func:`measure_diffusion`, the only function that runs :mod:`granmix.dsmc`.
+objects and call :func:`measure_diffusion`, which measures through the same path as the
+``granmix dsmc`` commands (:mod:`granmix.dsmc.study`: pilot, run-length policy, replicas,
+verdict).
 
-Cache: every finished point is written as ``<cache>/dsmc/<key>.json`` (write to a temporary
-file in the same folder, then ``os.replace``: a file is either complete or absent). The key
-hashes the physical parameters, the run length, the number of replicas and the seed, so a
-second run is instant and any change of run length computes anew. Replica checkpoints live
-in ``<cache>/dsmc/checkpoints/`` so an interrupted point resumes instead of restarting.
+Keys: a point is identified by its physics (kind, dimension, mass and diameter ratio, the
+three restitution coefficients), its scale (``"quick"`` or ``"paper"``, :data:`SCALES`)
+and the versions of the run-length policy (:data:`granmix.dsmc.policy.POLICY_VERSION`) and
+of this cache (:data:`CACHE_VERSION`): not by a hash of every default, so restructuring the
+code does not discard points. Changing what a scale means (its particle number, say) must
+bump ``CACHE_VERSION``; a test checks that every shipped point was run at its scale.
 
-Shipped points: the paper-scale points of ``granmix reproduce`` (39 of them, about an hour on
-2 cores) were computed with this code and are shipped in ``dsmc_reference/`` under the same
-keys, so the default run reads them instead of recomputing; ``--recompute-dsmc`` runs them
-anew (into the cache).
+Cache: every finished point is written as ``<cache>/dsmc/<key>.json`` (atomically: a file is
+either complete or absent), with its verdict, its run length in correlation times, the
+estimator and the kernel version. The run itself lives in ``<cache>/dsmc/runs/<key>/``
+(plan, checkpoints, replicas), so an interrupted point resumes instead of restarting.
+
+Shipped points: the full-scale points of ``granmix reproduce`` were computed with this code
+and are shipped in ``dsmc_reference/`` under the same keys, so the default run reads them
+instead of recomputing; ``--recompute-dsmc`` runs them anew (into the cache).
 """
 
 from __future__ import annotations
@@ -20,19 +27,37 @@ from __future__ import annotations
 import hashlib
 import json
 import math
+import tempfile
 import time
 from collections import Counter
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
 from ..io import atomic_write_json
 
-__all__ = ["DSMCRequest", "DSMCPoint", "run_length", "measure_diffusion",
+__all__ = ["DSMCRequest", "DSMCPoint", "SCALES", "scale_for", "measure_diffusion",
            "measure_hcs_cumulants", "describe_run", "CACHE_VERSION", "SHIPPED_DIR",
-           "use_shipped", "read_shipped"]
+           "use_shipped", "read_shipped", "read_cached", "ratio_series"]
 
-#: bump when the meaning of a cached number changes
-CACHE_VERSION = 1
+#: bump when the meaning of a cached number or of a scale changes
+CACHE_VERSION = 2
+
+#: run sizes; the run length (transient, blocks, window) comes from the policy's pilot.
+#: "full" (``granmix reproduce`` without --quick, the shipped points): N = 5 x 10^5
+#: simulated particles per species in the tracer scheme (5 x 10^5 tracers and 5 x 10^5 gas
+#: particles) and 5 x 10^5 tagged particles for self-diffusion, 2 replicas, at least 10
+#: blocks of 24 correlation times: standard errors ~ 0.05 % (about 1.4/sqrt(N) per block),
+#: the finite-N bias O(1/N) far below. The paper used 2 x 10^6; with blocks long enough for
+#: the heavy tracers that would take ~5 h on 2 cores for no visible gain. "quick": 10^4.
+SCALES = {
+    "quick": {"particles": 10_000, "replicas": 2, "seed": 2013},
+    "full": {"particles": 500_000, "replicas": 2, "seed": 2013},
+}
+
+
+def scale_for(quick: bool) -> str:
+    """The scale of ``granmix reproduce --quick`` (``"quick"``) or of the full run (``"full"``)."""
+    return "quick" if quick else "full"
 
 
 @dataclass(frozen=True)
@@ -41,10 +66,7 @@ class DSMCRequest:
 
     ``kind``: ``"self"`` (mechanically equivalent particles, the MSD of all particles) or
     ``"tracer"`` (x_1 -> 0, the paper's tracer scheme: 1-1 collisions ignored, a 1-2
-    collision changes only the tracer). Run length: ``particles`` simulated particles (per
-    species for the tracer scheme), ``transient`` collisions per particle discarded,
-    ``blocks`` measurement blocks of ``block_length`` (units 1/nu_0) sampled every
-    ``sample_interval``, on ``replicas`` independent replicas from root ``seed``.
+    collision changes only the tracer). ``scale``: a key of :data:`SCALES`.
     """
 
     kind: str
@@ -54,64 +76,67 @@ class DSMCRequest:
     alpha_11: float = 1.0
     alpha_22: float = 1.0
     alpha_12: float = 1.0
-    particles: int = 10_000
-    transient: float = 20.0
-    blocks: int = 5
-    block_length: float = 20.0
-    sample_interval: float = 0.5
-    replicas: int = 2
-    seed: int = 2013
+    scale: str = "quick"
 
     def __post_init__(self):
         if self.kind not in ("self", "tracer"):
             raise ValueError(f"kind must be 'self' or 'tracer', got {self.kind!r}")
+        if self.scale not in SCALES:
+            raise ValueError(f"scale must be one of {tuple(SCALES)}, got {self.scale!r}")
 
     def key(self) -> str:
-        text = json.dumps({"v": CACHE_VERSION, **asdict(self)}, sort_keys=True)
+        from granmix.dsmc.policy import POLICY_VERSION
+
+        text = json.dumps({"cache": CACHE_VERSION, "policy": POLICY_VERSION, **asdict(self)},
+                          sort_keys=True)
         return hashlib.sha256(text.encode()).hexdigest()[:20]
+
+    @property
+    def command(self) -> str:
+        return "tracer-diffusion" if self.kind == "tracer" else "self-diffusion"
+
+    def mixture(self):
+        from granmix import Mixture
+
+        x_1 = 0.0 if self.kind == "tracer" else 0.5
+        return Mixture(self.dimension, x_1, self.mass_ratio, self.diameter_ratio,
+                       self.alpha_11, self.alpha_22, self.alpha_12)
 
 
 @dataclass(frozen=True)
 class DSMCPoint:
-    """A measured reduced diffusion coefficient with its standard error."""
+    """A measured reduced diffusion coefficient with its standard error and verdict."""
 
     value: float
     error: float
     request: dict
     wall_s: float
     source: str
-
-
-def run_length(quick: bool) -> dict:
-    """Run-length fields of :class:`DSMCRequest`: small runs for --quick, paper scale otherwise.
-
-    Paper scale (Sec. 4): N = 2 x 10^6 simulated particles per species (in the tracer
-    scheme 2 x 10^6 tracers and 2 x 10^6 gas particles; for self-diffusion all 2 x 10^6
-    particles are tagged, the same number of diffusing particles). Run length: 20 collisions
-    per particle of transient, then 2 blocks of 40/nu_0 on each of 2 replicas. The standard
-    error of D* is then ~0.05 % (about 1/sqrt(N) per block), far below the symbol size and
-    the differences between the Sonine approximations, and 39 points take about an hour on 2
-    cores (``docs/figures.md``).
-    """
-    if quick:
-        return dict(particles=10_000, transient=20.0, blocks=5, block_length=20.0,
-                    sample_interval=0.5, replicas=2)
-    return dict(particles=2_000_000, transient=20.0, blocks=2, block_length=40.0,
-                sample_interval=0.5, replicas=2)
+    converged: bool = True
+    record: dict = field(default_factory=dict)
 
 
 #: where the points returned by :func:`measure_diffusion` came from, since the last
-#: :func:`describe_run` (``"dsmc"``, ``"cache"`` or ``"shipped"``)
+#: :func:`describe_run` (``"dsmc"``, ``"cache"`` or ``"shipped"``), and how many of them
+#: their own diagnostics call not converged
 _sources: Counter = Counter()
 
 
-def describe_run(lengths: dict) -> str:
-    """One line describing a DSMC run length and where the points since the previous call
-    came from (for figure notes and the report)."""
-    text = (f"DSMC: {lengths['particles']:,} particles, {lengths['replicas']} replicas, "
-            f"{lengths['blocks']} blocks of {lengths['block_length']:g}/nu_0")
+def describe_run(scale: str) -> str:
+    """One line describing a DSMC scale and where the points since the previous call came
+    from (for figure notes and the report)."""
+    from granmix.dsmc.measure import MIN_BLOCKS
+    from granmix.dsmc.policy import WINDOW_MARGIN, WINDOW_START
+
+    s = SCALES[scale]
+    text = (f"DSMC: {s['particles']:,} particles, {s['replicas']} replicas, run length from "
+            f"the measured correlation time (>= {MIN_BLOCKS} blocks of "
+            f"{2 * WINDOW_MARGIN * WINDOW_START:g} correlation times)")
     if _sources:
-        text += " (points: " + ", ".join(f"{n} {k}" for k, n in sorted(_sources.items())) + ")"
+        parts = [f"{n} {k}" for k, n in sorted(_sources.items()) if k != "not converged"]
+        if _sources["not converged"]:
+            parts.append(f"{_sources['not converged']} NOT CONVERGED")
+        text += " (points: " + ", ".join(parts) + ")"
     _sources.clear()
     return text
 
@@ -120,13 +145,13 @@ def _cache_file(cache_dir: Path, req: DSMCRequest) -> Path:
     return Path(cache_dir) / "dsmc" / f"{req.key()}.json"
 
 
-#: paper-scale points computed by this code and shipped with the package (read only)
+#: full-scale points computed by this code and shipped with the package (read only)
 SHIPPED_DIR = Path(__file__).parent / "dsmc_reference"
 _use_shipped = True
 
 
 def use_shipped(enabled: bool) -> None:
-    """Let :func:`measure_diffusion` fall back on the shipped paper-scale points (default)
+    """Let :func:`measure_diffusion` fall back on the shipped full-scale points (default)
     or not (``granmix reproduce --recompute-dsmc``: every point not in the cache is run)."""
     global _use_shipped
     _use_shipped = bool(enabled)
@@ -135,12 +160,13 @@ def use_shipped(enabled: bool) -> None:
 def _read_point(path: Path, req: DSMCRequest, source: str) -> DSMCPoint | None:
     try:
         payload = json.loads(path.read_text())
-    except (OSError, ValueError):
+        if payload.get("key") != req.key() or payload.get("request") != asdict(req):
+            return None
+        return DSMCPoint(float(payload["value"]), float(payload["error"]), payload["request"],
+                         float(payload["wall_s"]), source,
+                         payload.get("status", "converged") == "converged", payload)
+    except (OSError, ValueError, KeyError, TypeError):
         return None
-    if payload.get("key") != req.key() or payload.get("request") != asdict(req):
-        return None
-    return DSMCPoint(float(payload["value"]), float(payload["error"]), payload["request"],
-                     float(payload["wall_s"]), source)
 
 
 def read_cached(cache_dir: Path | None, req: DSMCRequest) -> DSMCPoint | None:
@@ -151,54 +177,77 @@ def read_cached(cache_dir: Path | None, req: DSMCRequest) -> DSMCPoint | None:
 
 
 def read_shipped(req: DSMCRequest) -> DSMCPoint | None:
-    """The shipped paper-scale point of ``req`` (same key: parameters, run length, seed and
-    cache version), or None."""
+    """The shipped full-scale point of ``req`` (same key), or None."""
     return _read_point(SHIPPED_DIR / f"{req.key()}.json", req, "shipped")
 
 
-def _simulate(req: DSMCRequest, checkpoint_dir: Path | None) -> tuple[float, float]:
-    """Run granmix.dsmc for ``req``; returns (D*, standard error). The single wiring point."""
-    from granmix import Mixture
-    from granmix.dsmc import RunConfig, measure, parallel
+def _record(req: DSMCRequest, summary: dict, wall: float) -> dict:
+    """The stored form of a measured point: value, verdict, run length, provenance."""
+    D = summary["result"]["D_star"]
+    rl = summary["run_length"]
+    return {
+        "key": req.key(), "request": asdict(req), "value": D.value, "error": D.error,
+        "blocks": D.n, "status": summary["status"], "reasons": summary["reasons"],
+        "estimator": summary["result"]["estimator"],
+        "estimator_description": summary["result"]["estimator_description"],
+        "window_dependence": summary["result"]["window_dependence"].as_dict(),
+        "green_kubo": summary["estimates"]["diffusion"]["gk"].as_dict(),
+        "temperature_ratio": summary["result"]["temperature_ratio"].as_dict(),
+        "zeta_star": summary["result"]["zeta_star"].as_dict(),
+        "a2_1": summary["result"]["a2_1"].as_dict(),
+        "run_length": {k: rl[k] for k in (
+            "policy_version", "blocks", "degrees_of_freedom", "block_length", "window",
+            "transient_reduced_time", "transient_relaxation_times", "correlation_time",
+            "block_length_correlation_times", "window_start_correlation_times",
+            "transient_correlation_times")},
+        "pilot_correlation_time": summary["pilot"]["correlation_time"],
+        "pilot_relaxation_times": summary["pilot"]["relaxation_times"],
+        "particles": summary["config"]["particles"], "replicas": summary["replicas"],
+        "seed": summary["config"]["seed"], "kernel_version": summary["kernel_version"],
+        "granmix_version": summary["granmix_version"],
+        "collisions": summary["collisions"], "wall_s": wall,
+        "written": time.strftime("%Y-%m-%dT%H:%M:%S"),
+    }
 
-    x_1 = 0.0 if req.kind == "tracer" else 0.5
-    mixture = Mixture(req.dimension, x_1, req.mass_ratio, req.diameter_ratio, req.alpha_11,
-                      req.alpha_22, req.alpha_12)
-    config = RunConfig(mixture=mixture, scheme="tracer" if req.kind == "tracer" else "mixture",
-                       particles=int(req.particles), transient=float(req.transient),
-                       blocks=int(req.blocks), block_length=float(req.block_length),
-                       sample_interval=float(req.sample_interval), seed=int(req.seed))
-    replicas = list(range(int(req.replicas)))
-    checkpoints = None
-    if checkpoint_dir is not None:
-        checkpoint_dir.mkdir(parents=True, exist_ok=True)
-        checkpoints = [str(checkpoint_dir / f"{req.key()}_r{k}.ckpt") for k in replicas]
-    results = parallel.run_replicas(config, replicas, checkpoints=checkpoints, resume=True)
-    species = [0] if req.kind == "tracer" else [0, 1]
-    est = measure.diffusion(results, species)["msd"]
-    return float(est.value), float(est.error)
+
+def _simulate(req: DSMCRequest, run_dir: Path) -> dict:
+    """Measure ``req`` through :mod:`granmix.dsmc.study` in ``run_dir`` (resumable)."""
+    from granmix.dsmc.study import (pilot_key, plan_measurement, read_pilot,
+                                    run_measurement)
+
+    s = SCALES[req.scale]
+    mix = req.mixture()
+    key = pilot_key(req.command, mix, s["particles"], s["seed"])
+    plan = plan_measurement(req.command, mix, particles=s["particles"],
+                            replicas=s["replicas"], seed=s["seed"],
+                            pilot=read_pilot(run_dir / "plan.json", key))
+    return run_measurement(req.command, plan, replicas=s["replicas"], out=run_dir,
+                           resume=True, pilot_key_value=key, write_series=False)
 
 
 def measure_diffusion(req: DSMCRequest, cache_dir: Path | None = None) -> DSMCPoint:
-    """D* of ``req`` with its error bar: from the cache, else from the shipped paper-scale
-    points (unless switched off by :func:`use_shipped`), else from a DSMC run (then cached).
-    """
+    """D* of ``req`` with its error bar and verdict: from the cache, else from the shipped
+    full-scale points (unless switched off by :func:`use_shipped`), else from a DSMC run
+    (then cached)."""
     hit = read_cached(cache_dir, req)
     if hit is None and _use_shipped:
         hit = read_shipped(req)
-    if hit is not None:
-        _sources[hit.source] += 1
-        return hit
-    t0 = time.perf_counter()
-    ckpt = None if cache_dir is None else Path(cache_dir) / "dsmc" / "checkpoints"
-    value, error = _simulate(req, ckpt)
-    wall = time.perf_counter() - t0
-    if cache_dir is not None:
-        atomic_write_json(_cache_file(cache_dir, req), {
-            "key": req.key(), "request": asdict(req), "value": value, "error": error,
-            "wall_s": wall, "written": time.strftime("%Y-%m-%dT%H:%M:%S")})
-    _sources["dsmc"] += 1
-    return DSMCPoint(value, error, asdict(req), wall, "dsmc")
+    if hit is None:
+        t0 = time.perf_counter()
+        if cache_dir is None:
+            with tempfile.TemporaryDirectory() as tmp:
+                summary = _simulate(req, Path(tmp))
+        else:
+            summary = _simulate(req, Path(cache_dir) / "dsmc" / "runs" / req.key())
+        record = _record(req, summary, time.perf_counter() - t0)
+        if cache_dir is not None:
+            atomic_write_json(_cache_file(cache_dir, req), record)
+        hit = DSMCPoint(record["value"], record["error"], record["request"],
+                        record["wall_s"], "dsmc", record["status"] == "converged", record)
+    _sources[hit.source] += 1
+    if not hit.converged:
+        _sources["not converged"] += 1
+    return hit
 
 
 def ratio_series(requests, reference: DSMCRequest, cache_dir: Path | None):
@@ -219,14 +268,19 @@ def ratio_series(requests, reference: DSMCRequest, cache_dir: Path | None):
     return np.array(vals), np.array(errs)
 
 
-def measure_hcs_cumulants(mixture, lengths: dict, cache_dir: Path | None = None,
-                          seed: int = 2013) -> dict:
-    """DSMC gamma = T_1/T_2, a_2,1, a_2,2 (value, error) of a scalar mixture's HCS, cached.
+def measure_hcs_cumulants(mixture, particles: int, replicas: int = 2,
+                          cache_dir: Path | None = None, seed: int = 2013) -> dict:
+    """DSMC gamma = T_1/T_2, a_2,1, a_2,2 (value, error) of a scalar mixture's HCS, cached,
+    with the run-length policy (``status`` says whether the run converged).
 
     Used to check :func:`granmix.modified_sonine.hcs_with_cumulants` (issue 4, item 3).
     """
+    from granmix.dsmc.policy import POLICY_VERSION
+    from granmix.dsmc.study import plan_measurement, run_measurement
+
     params = {k: float(v) for k, v in mixture.as_dict().items()}
-    key_src = json.dumps({"v": CACHE_VERSION, "hcs": params, "lengths": lengths, "seed": seed},
+    key_src = json.dumps({"v": CACHE_VERSION, "policy": POLICY_VERSION, "hcs": params,
+                          "particles": particles, "replicas": replicas, "seed": seed},
                          sort_keys=True)
     key = "hcs_" + hashlib.sha256(key_src.encode()).hexdigest()[:20]
     path = None if cache_dir is None else Path(cache_dir) / "dsmc" / f"{key}.json"
@@ -237,17 +291,15 @@ def measure_hcs_cumulants(mixture, lengths: dict, cache_dir: Path | None = None,
                 return payload["result"]
         except (OSError, ValueError):
             pass
-    from granmix.dsmc import RunConfig, measure, parallel
-
-    cfg = RunConfig(mixture=mixture, scheme="mixture", particles=int(lengths["particles"]),
-                    transient=float(lengths["transient"]), blocks=int(lengths["blocks"]),
-                    block_length=float(lengths["block_length"]),
-                    sample_interval=float(lengths["sample_interval"]), seed=int(seed))
-    results = parallel.run_replicas(cfg, list(range(int(lengths["replicas"]))))
-    est = measure.hcs(results)
+    plan = plan_measurement("hcs", mixture, particles=particles, replicas=replicas, seed=seed)
+    with tempfile.TemporaryDirectory() as tmp:
+        run_dir = Path(tmp) if cache_dir is None else Path(cache_dir) / "dsmc" / "runs" / key
+        summary = run_measurement("hcs", plan, replicas=replicas, out=run_dir,
+                                  resume=cache_dir is not None, write_series=False)
+    est = summary["estimates"]["hcs"]
     result = {k: [float(est[k].value), float(est[k].error)]
               for k in ("temperature_ratio", "a2_1", "a2_2")}
+    result["status"] = summary["status"]
     if path is not None:
-        atomic_write_json(path, {"key": key, "params": params, "lengths": lengths,
-                                  "result": result})
+        atomic_write_json(path, {"key": key, "params": params, "result": result})
     return result

@@ -15,7 +15,7 @@ import numpy as np
 from ..theory.diffusion import self_diffusion_coefficient
 from . import style
 from .base import FigureSpec, curve, put_curve
-from .dsmc_points import DSMCRequest, describe_run, ratio_series, run_length
+from .dsmc_points import DSMCRequest, describe_run, ratio_series, scale_for
 
 DIMENSIONS = (2, 3)
 
@@ -34,14 +34,14 @@ def compute(quick: bool, dsmc_cache: Path | None = None) -> dict:
             D1 = self_diffusion_coefficient(d, 1.0, order)
             put_curve(data, f"d={d}, {approx} Sonine", alpha=alpha, D_ratio=D / D1,
                       D_star=D)
-    lengths = run_length(quick)
+    scale = scale_for(quick)
     for d in DIMENSIONS:
-        reqs = [DSMCRequest("self", d, alpha_11=a, alpha_22=a, alpha_12=a, **lengths)
+        reqs = [DSMCRequest("self", d, alpha_11=a, alpha_22=a, alpha_12=a, scale=scale)
                 for a in dsmc_alphas(quick)]
-        ref = DSMCRequest("self", d, **lengths)
+        ref = DSMCRequest("self", d, scale=scale)
         val, err = ratio_series(reqs, ref, dsmc_cache)
         put_curve(data, f"d={d}, DSMC", alpha=dsmc_alphas(quick), D_ratio=val, D_ratio_error=err)
-    data["dsmc_status"] = np.array(describe_run(lengths))
+    data["dsmc_status"] = np.array(describe_run(scale))
     return data
 
 

@@ -28,7 +28,7 @@ from ..mixture import Mixture
 from ..theory.diffusion import diffusion_coefficients
 from . import style
 from .base import FigureSpec, curve, put_curve
-from .dsmc_points import DSMCRequest, describe_run, ratio_series, run_length
+from .dsmc_points import DSMCRequest, describe_run, ratio_series, scale_for
 
 DIAMETER_RATIO = 0.5
 FIG2_MASS_RATIO = 0.25
@@ -76,25 +76,25 @@ def compute(quick: bool, dsmc_cache: Path | None = None) -> dict:
         put_curve(data, f"fig3, {approx} Sonine", mass_ratio=mu,
                   D_ratio=D / tracer_diffusion(el, order), D_star=D)
     # DSMC (tracer scheme)
-    lengths = run_length(quick)
+    scale = scale_for(quick)
     reqs = [DSMCRequest("tracer", 3, FIG2_MASS_RATIO, DIAMETER_RATIO, 1.0, FIG2_ALPHA_22,
-                        float(a), **lengths) for a in _dsmc_fig2_alphas(quick)]
+                        float(a), scale=scale) for a in _dsmc_fig2_alphas(quick)]
     refq = DSMCRequest("tracer", 3, FIG2_MASS_RATIO, DIAMETER_RATIO, 1.0, FIG2_ALPHA_22,
-                       1.0, **lengths)
+                       1.0, scale=scale)
     v, e = ratio_series(reqs, refq, dsmc_cache)
     put_curve(data, "fig2, DSMC", alpha_12=_dsmc_fig2_alphas(quick), D_ratio=v,
               D_ratio_error=e)
     vals, errs = [], []
     for m in _dsmc_fig3_mass(quick):
         r = DSMCRequest("tracer", 3, float(m), DIAMETER_RATIO, 1.0, FIG3_ALPHA, FIG3_ALPHA,
-                        **lengths)
-        el_r = DSMCRequest("tracer", 3, float(m), DIAMETER_RATIO, **lengths)
+                        scale=scale)
+        el_r = DSMCRequest("tracer", 3, float(m), DIAMETER_RATIO, scale=scale)
         vv, ee = ratio_series([r], el_r, dsmc_cache)
         vals.append(vv[0])
         errs.append(ee[0])
     put_curve(data, "fig3, DSMC", mass_ratio=_dsmc_fig3_mass(quick), D_ratio=vals,
               D_ratio_error=errs)
-    data["dsmc_status"] = np.array(describe_run(lengths))
+    data["dsmc_status"] = np.array(describe_run(scale))
     return data
 
 
