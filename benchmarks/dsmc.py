@@ -10,7 +10,8 @@
    particles, per-collision rate and the ratio.
 3. Memory at N = 4e6: bytes of the particle arrays and the process's peak RSS.
 4. Wall time to measure the self-diffusion D* at alpha = 0.5 (d = 3) to 0.5% standard error
-   with replicas on all cores.
+   with replicas on all cores, with the run length of the policy (pilot, blocks of 24
+   correlation times, >= 10 blocks; more blocks until the error is reached) and its verdict.
 5. The memory floor: ns per random 64-byte row read (batched software prefetch, the access
    pattern of the kernel) against the size of the particle array, and what it implies for
    collisions/s at the measured candidates per collision (two rows per candidate).
@@ -189,19 +190,24 @@ def random_row_ns(rows: int, reads: int = 4_000_000) -> float:
 
 
 def time_to_half_percent(particles: int, workers: int, target: float = 5e-3):
+    """Pilot + plan (policy), then more blocks until the MSD error is below ``target``."""
+    from granmix.dsmc.study import plan_measurement, summarize
+
     mix = Mixture.create(3, 0.5, 1.0, 1.0, alpha=0.5)
-    blocks = 2
+    t0 = time.perf_counter()
+    blocks = pilot = None
     while True:
-        cfg = RunConfig(mix, particles=particles, transient=10.0, blocks=blocks,
-                        block_length=40.0, sample_interval=0.5, seed=123)
-        t0 = time.perf_counter()
-        res = run_replicas(cfg, list(range(workers)), workers=workers)
-        wall = time.perf_counter() - t0
-        D = measure.diffusion(res, (0, 1))
+        plan = plan_measurement("self-diffusion", mix, particles=particles, replicas=workers,
+                                seed=123, blocks=blocks, pilot=pilot)
+        pilot = plan.pilot
+        res = run_replicas(plan.config, list(range(workers)), workers=workers)
+        summary = summarize("self-diffusion", plan, res)
+        D = summary["estimates"]["diffusion"]
         rel = D["msd"].error / D["msd"].value
-        if rel <= target or blocks >= 64:
-            return D, rel, wall, cfg, sum(r.collisions for r in res)
-        blocks = int(math.ceil(blocks * (rel / target) ** 2 * 1.1))
+        if rel <= target or plan.config.blocks >= 64:
+            return (D, rel, time.perf_counter() - t0, plan.config,
+                    sum(r.collisions for r in res), summary)
+        blocks = int(math.ceil(plan.config.blocks * (rel / target) ** 2 * 1.1))
 
 
 def main() -> None:
@@ -245,11 +251,12 @@ def main() -> None:
     print(f"[3] memory at N={N:.0e}: particle arrays {nbytes / 2**20:.0f} MiB "
           f"({nbytes / N:.0f} bytes/particle); peak RSS of this process {rss:.0f} MiB")
     workers = default_workers()
-    D, rel, wall, cfg, ncoll = time_to_half_percent(100_000, workers)
+    D, rel, wall, cfg, ncoll, summary = time_to_half_percent(100_000, workers)
     print(f"[4] self-diffusion D* at alpha=0.5, d=3: {D['msd'].value:.4f} ± {D['msd'].error:.4f} "
           f"({100 * rel:.2f}% standard error; Green-Kubo {D['gk'].value:.4f} ± {D['gk'].error:.4f}) "
-          f"with {workers} replicas x N={cfg.particles} x {cfg.blocks} blocks "
-          f"({ncoll:.2e} collisions) in {wall:.1f} s wall on {workers} cores")
+          f"with {workers} replicas x N={cfg.particles} x {cfg.blocks} blocks of "
+          f"{cfg.block_length:g}/nu_0 ({ncoll:.2e} collisions) in {wall:.1f} s wall on {workers} "
+          f"cores, pilot included; verdict: {summary['status']}")
     for rows in (2**14, 2**17, 2**20, 2**22):
         ns = random_row_ns(rows)
         print(f"[5] random 64-byte row reads, array of {rows:.1e} rows ({rows * 64 / 2**20:.0f} "

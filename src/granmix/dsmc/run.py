@@ -401,7 +401,7 @@ def sample(sysm: _System, rescale: bool = False) -> dict[str, np.ndarray]:
     the clock restarts at zero, the centre-of-mass velocity of the previous pass is removed
     (a Galilean shift: the collision process depends on relative velocities only) and, with
     ``rescale=True``, the velocities are rescaled to T = 1. The time map of the block
-    (``lam``, ``t_phys``) is updated, the energy and speed bounds are set exactly from the new
+    (``log_lam``, ``t_phys``) is updated, the energy and speed bounds are set exactly from the new
     velocities. Returns per species: ``temperature`` (T_i/T), ``a2``, ``msd`` (<rho^2>),
     ``gk`` (<c0.rho>), ``vacf`` (<c0.c>) and ``count``; and ``log_temperature``
     (ln T_phys/T_phys at the block start) and ``time`` (nu_0 t_phys since the block start,
