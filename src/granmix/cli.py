@@ -150,11 +150,13 @@ _register_optional_commands()
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Run the CLI; return the exit status (0 ok, 2 bad input, 130 interrupted)."""
+    """Run the CLI; return the exit status (0 ok, 2 bad input, 3 a DSMC run that is not
+    converged, 130 interrupted)."""
     args = list(sys.argv[1:] if argv is None else argv)
     no_args = getattr(click.exceptions, "NoArgsIsHelpError", None)
     try:
-        cli.main(args=args, prog_name="granmix", standalone_mode=False)
+        # standalone_mode=False: a command's ctx.exit(code) comes back as the return value
+        rv = cli.main(args=args, prog_name="granmix", standalone_mode=False)
     except click.UsageError as exc:
         if no_args is not None and isinstance(exc, no_args):
             click.echo(cli.get_help(click.Context(cli, info_name="granmix")))
@@ -175,7 +177,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 130
     except click.exceptions.Exit as exc:
         return int(exc.exit_code or 0)
-    return 0
+    return rv if isinstance(rv, int) else 0
 
 
 if __name__ == "__main__":  # pragma: no cover

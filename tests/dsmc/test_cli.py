@@ -170,3 +170,15 @@ def test_undefined_theory_values_say_why_in_one_word(capsys):
     reason = th["undefined"]["D_star_second_sonine"]["reason"]
     assert out.count("mutual-diffusion moment equations are unstable") == 1, out
     assert reason.startswith("the mutual-diffusion moment equations")
+
+
+def test_the_granmix_program_passes_the_exit_status_on(tmp_path, capsys):
+    """`granmix dsmc ...` (the installed program) exits 2 for bad input and 3 for a run that
+    is not converged, like `python -m granmix.dsmc.cli`."""
+    from granmix.cli import main as granmix_main
+
+    assert granmix_main(["dsmc", "hcs", "--alpha", "1.5", "--out", str(tmp_path / "a")]) == 2
+    assert capsys.readouterr().err.startswith("error: alpha must be")
+    assert granmix_main(["dsmc", "self-diffusion", *ARGS, "--block-length", "2", "--blocks", "6",
+                         "--out", str(tmp_path / "b")]) == 3
+    assert granmix_main(["dsmc", "self-diffusion", *ARGS, "--out", str(tmp_path / "c")]) == 0
