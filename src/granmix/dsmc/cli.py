@@ -144,6 +144,8 @@ def _print_table(summary: dict) -> None:
     Console(stderr=False).print(table)
     for key, info in undefined.items():
         click.echo(f"{info['word']}: {key.replace('_', ' ')}: {info['reason']}")
+    for note in (summary.get("pilot") or {}).get("notes", []):
+        click.echo(f"pilot: {note} (the verdict below is the run's own)")
     if "diffusion" in est:
         click.echo(f"run length: transient {rl['transient_reduced_time']:.4g}/ν₀ "
                    f"({rl['transient_correlation_times']:.3g} correlation times), window "

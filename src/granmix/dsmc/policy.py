@@ -133,10 +133,10 @@ class Pilot:
         return cls(**d)
 
 
-def _observables(sysm_counts: np.ndarray, scheme: str, obs: dict) -> dict[str, float]:
+def _observables(counts: np.ndarray, obs: dict) -> dict[str, float]:
     """T_1/T_2 and a_2 of the present species from one sample."""
     out = {}
-    present = sysm_counts > 0
+    present = counts > 0
     if present.all():
         out["temperature_ratio"] = float(obs["temperature"][0] / obs["temperature"][1])
     for i in range(2):
@@ -170,7 +170,7 @@ def run_pilot(mixture: Mixture, scheme: str, tagged: Sequence[int] | None, *, se
             s_next = min((len(s_hist) + 1) * SAMPLE_INTERVAL, target)
             obs = advance_and_sample(sysm, s_next, True)
             s_hist.append(s_next)
-            for k, v in _observables(counts, scheme, obs).items():
+            for k, v in _observables(counts, obs).items():
                 y_hist.setdefault(k, []).append(v)
         taus = {k: relaxation_time(np.array(s_hist), np.array(v)) for k, v in y_hist.items()}
         slowest = max([t for t in taus.values() if t is not None], default=0.0)

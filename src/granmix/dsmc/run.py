@@ -413,7 +413,7 @@ def sample(sysm: _System, rescale: bool = False) -> dict[str, np.ndarray]:
     scale = 1.0 / math.sqrt(t_w) if rescale else 1.0
     sums = np.zeros((2, K.WNEW + 3))
     K.sample_pass(sysm.P, sysm.C0, d, sysm.off, sysm.clock[K.TAU], sysm.rho_factor,
-                  np.sqrt(sysm.masses / (2.0 * t_w)), sysm.shift, scale, sums)
+                  sysm.c_factor(), sysm.shift, scale, sums)
     with np.errstate(over="ignore"):
         sysm.t_phys += float(np.exp(sysm.log_lam)) * float(sysm.clock[K.TAU])
     sysm.log_lam += math.log(scale)
