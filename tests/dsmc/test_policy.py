@@ -4,6 +4,8 @@ follows from them unless the user overrides (issue: DSMC right in every regime, 
 from functools import lru_cache
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from granmix.mixture import Mixture, ParameterError
 from granmix.dsmc import policy
@@ -65,6 +67,7 @@ def test_long_blocks_are_sampled_coarser():
     (dict(block_length=-1.0), r"block_length must be a finite number in \(0, inf\)"),
     (dict(block_length=float("nan")), r"block_length must be a finite number"),
     (dict(transient=-2.0), r"transient must be a finite number in \[0, inf\)"),
+    (dict(transient=True), r"transient must be a finite number in \[0, inf\)"),
     (dict(blocks=0), r"blocks must be an integer >= 1"),
     (dict(replicas=1.5), r"replicas must be an integer >= 1"),
     (dict(collisions_per_particle=0.0), r"collisions_per_particle must be a finite number"),
@@ -82,3 +85,36 @@ def test_hcs_plan_without_a_tagged_species():
     plan = policy.plan_run(mix, "mixture", None, particles=2000, pilot=p)
     assert plan.config.block_length >= policy.HCS_MIN_BLOCK_LENGTH
     assert "correlation_times" not in plan.choices["block_length"]
+
+
+FIXED_PILOT = policy.Pilot(particles=100, seed=0, relaxation_times={}, relaxation_time=2.0,
+                           stationary_after=30.0,
+                           correlation_time={"value": 1.3, "integral": 1.3,
+                                             "exponential": 1.25, "resolved": True},
+                           zeta_star=0.5, reduced_time=60.0, wall_s=0.0)
+SELF = Mixture.create(3, 0.5, alpha=0.5)
+
+_numbers = st.one_of(st.floats(allow_nan=True, allow_infinity=True), st.integers(-5, 10**6),
+                     st.booleans(), st.none(), st.text(max_size=3))
+
+
+@settings(max_examples=150, deadline=None)
+@given(block_length=_numbers, transient=_numbers, sample_interval=_numbers, blocks=_numbers,
+       collisions_per_particle=_numbers)
+def test_any_override_is_planned_or_refused_naming_the_parameter(
+        block_length, transient, sample_interval, blocks, collisions_per_particle):
+    """Whatever the overrides, plan_run returns a valid plan or raises ParameterError whose
+    message names an offending parameter (never another exception)."""
+    kw = dict(block_length=block_length, transient=transient, sample_interval=sample_interval,
+              blocks=blocks, collisions_per_particle=collisions_per_particle)
+    try:
+        plan = policy.plan_run(SELF, "mixture", (0, 1), particles=500, pilot=FIXED_PILOT, **kw)
+    except ParameterError as exc:
+        named = [k for k in kw if str(exc).startswith(k)]
+        assert named and kw[named[0]] is not None, str(exc)
+        return
+    cfg = plan.config
+    assert cfg.block_length > 0 and cfg.sample_interval > 0 and cfg.blocks >= 1
+    assert cfg.samples_per_block * cfg.sample_interval == pytest.approx(cfg.block_length)
+    for name in ("block_length", "transient", "sample_interval", "blocks"):
+        assert plan.choices[name]["source"] == ("policy" if kw[name] is None else "user")

@@ -273,6 +273,7 @@ def plan_run(mixture: Mixture, scheme: str, tagged: Sequence[int] | None, *, par
     _check_positive("blocks", blocks, integer=True)
     _check_positive("replicas", replicas, integer=True)
     if transient is not None and not (isinstance(transient, (int, float))
+                                      and not isinstance(transient, bool)
                                       and math.isfinite(transient) and transient >= 0):
         raise ParameterError(f"transient must be a finite number in [0, inf), got {transient!r}")
     # validates the mixture, scheme, particles and seed before any simulation
