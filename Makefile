@@ -4,7 +4,7 @@ VENV   ?= .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: run test install bench clean
+.PHONY: run test lint install bench clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -18,8 +18,12 @@ install: $(STAMP)
 run: $(STAMP)
 	$(VENV)/bin/granmix coefficients --dimension 3 --mole-fraction 0.2 --mass-ratio 4 --alpha 0.5:1:6
 
-test: $(STAMP)
+# The lint first (rule set and why: pyproject.toml, [tool.ruff.lint]), then the tests.
+test: lint
 	$(PY) -m pytest -q
+
+lint: $(STAMP)
+	$(VENV)/bin/ruff check .
 
 bench: $(STAMP)
 	$(PY) benchmarks/theory.py

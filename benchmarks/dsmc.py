@@ -27,24 +27,21 @@ from __future__ import annotations
 import argparse
 import copy
 import math
-import resource
-import time
-
 import os
+import resource
 import sys
+import time
 
 import numpy as np
 from numba import njit
 
-from granmix.dsmc import measure
-from granmix.dsmc.parallel import default_workers, run_replicas
 from granmix.dsmc import _kernels as K
-from granmix.dsmc.run import (RunConfig, advance, build_system, particle_rows, speed_cut,
-                              start_block)
+from granmix.dsmc.parallel import default_workers, run_replicas
+from granmix.dsmc.run import RunConfig, advance, build_system, particle_rows, speed_cut, start_block
 from granmix.mixture import Mixture
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import dsmc_previous  # noqa: E402
+import dsmc_previous
 
 
 def _misaligned_copy(P: np.ndarray) -> np.ndarray:
@@ -230,7 +227,7 @@ def main() -> None:
         for name, kw in variants.items():
             runs[name].append(kernel_rate(N, s_len, **kw))
     for name, res in runs.items():
-        for rate, acc, ncoll, dt, setup, nbytes in res:
+        for rate, acc, ncoll, dt, setup, _ in res:
             print(f"[1] {name:24s} kernel, d=3, alpha=0.5, N={N:.0e} ({per_species:.0e} per "
                   f"species): {rate:.3e} collisions/s on one core ({ncoll:.3e} collisions in "
                   f"{dt:.2f} s; {1 / acc:.2f} candidates per collision; set-up {setup:.2f} s)")
@@ -253,7 +250,8 @@ def main() -> None:
     workers = default_workers()
     D, rel, wall, cfg, ncoll, summary = time_to_half_percent(100_000, workers)
     print(f"[4] self-diffusion D* at alpha=0.5, d=3: {D['msd'].value:.4f} ± {D['msd'].error:.4f} "
-          f"({100 * rel:.2f}% standard error; Green-Kubo {D['gk'].value:.4f} ± {D['gk'].error:.4f}) "
+          f"({100 * rel:.2f}% standard error; Green-Kubo {D['gk'].value:.4f} ± "
+          f"{D['gk'].error:.4f}) "
           f"with {workers} replicas x N={cfg.particles} x {cfg.blocks} blocks of "
           f"{cfg.block_length:g}/nu_0 ({ncoll:.2e} collisions) in {wall:.1f} s wall on {workers} "
           f"cores, pilot included; verdict: {summary['status']}")

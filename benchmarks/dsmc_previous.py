@@ -15,9 +15,24 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from granmix.dsmc._kernels import (_FOUR, _ONE, _THREE, _TWO, KIN, S, TAU, TIER, _cell_table,
-                                   _compact, _impulse, _pick, _prefetch, _tiers_and_cells,
-                                   _uniform, _uniform_pos)
+from granmix.dsmc._kernels import (
+    _FOUR,
+    _ONE,
+    _THREE,
+    _TWO,
+    KIN,
+    TAU,
+    TIER,
+    S,
+    _cell_table,
+    _compact,
+    _impulse,
+    _pick,
+    _prefetch,
+    _tiers_and_cells,
+    _uniform,
+    _uniform_pos,
+)
 
 LOOKAHEAD = 8  # candidates prefetched ahead
 _LOOK = np.uint64(LOOKAHEAD)
@@ -92,7 +107,7 @@ def collide_until(P, d, off, masses, cls_i, cls_j, cls_K, cls_alpha, cls_update_
     reached = 0
     tcol = 2 * d
     tt = t
-    for lk in range(LOOKAHEAD):
+    for _ in range(LOOKAHEAD):
         base = tt * _FOUR
         tt += _ONE
         _, a, b, _, _, _, _ = _pick(_uniform(key1, base), _uniform(key1, base + _ONE),

@@ -20,14 +20,14 @@ import warnings
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
-import numpy as np  # noqa: E402
-from scipy.optimize import brentq  # noqa: E402
+import numpy as np
+from scipy.optimize import brentq
 
-from granmix import Mixture, diffusion_coefficients  # noqa: E402
-from granmix.quadrature.brackets import reduced_frequencies_by_quadrature  # noqa: E402
-from granmix.theory.collision import collision_frequencies, cooling_rates  # noqa: E402
-from granmix.theory.hcs import HomogeneousCoolingState  # noqa: E402
-from granmix.theory.sonine import second_sonine_system  # noqa: E402
+from granmix import Mixture, diffusion_coefficients
+from granmix.quadrature.brackets import reduced_frequencies_by_quadrature
+from granmix.theory.collision import collision_frequencies, cooling_rates
+from granmix.theory.hcs import HomogeneousCoolingState
+from granmix.theory.sonine import second_sonine_system
 
 
 def random_mixture(n: int, seed: int = 0) -> Mixture:
@@ -97,7 +97,8 @@ def main() -> None:
         vectorized(mix)
         dt = time.perf_counter() - t0
         rates[n] = n / dt
-        print(f"vectorized second Sonine: {n:>8d} points in {dt:8.3f} s  -> {n / dt:12.0f} points/s")
+        print(f"vectorized second Sonine: {n:>8d} points in {dt:8.3f} s  -> "
+              f"{n / dt:12.0f} points/s")
 
     loop_mix = random_mixture(args.loop_points, 1)
     t0 = time.perf_counter()

@@ -38,5 +38,6 @@ def assert_close_report(actual, expected, *, rtol, atol=0.0, inputs=None, what="
             a = np.atleast_1d(actual)[idx]
             e = np.atleast_1d(expected)[idx]
             where = "" if inputs is None else f" at {inputs(idx)}"
-            lines.append(f"  {what}={a!r} expected={e!r} rel.err={abs(a - e) / max(abs(e), 1e-300):.3e}{where}")
+            rel = abs(a - e) / max(abs(e), 1e-300)
+            lines.append(f"  {what}={a!r} expected={e!r} rel.err={rel:.3e}{where}")
         raise AssertionError("\n".join(lines))

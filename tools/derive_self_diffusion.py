@@ -25,13 +25,16 @@ ts = t1 + t2
 one_a = 1 + a
 # (each of the following is divided by c = pi^{d/2-1}/Gamma(d/2))
 nu = 2 / d * one_a * sp.sqrt(ts / (t1 * t2)) * half                         # (b1), x_1 = 0
-zeta = 4 / d * half * sp.sqrt(ts / (t1 * t2)) * one_a * (1 - half * half * one_a * ts / t2)  # (b13)/sqrt(pi)
+# (b13)/sqrt(pi)
+zeta = 4 / d * half * sp.sqrt(ts / (t1 * t2)) * one_a * (1 - half * half * one_a * ts / t2)
 tau11 = 1 / d * one_a * sp.sqrt(t2 / ts) / t1 ** sp.Rational(3, 2)           # (b2)
-Delta12 = 2 / (d * (d + 2)) / half * one_a / sp.sqrt(ts) / (t1 * t2) ** sp.Rational(3, 2) * A  # (b4)
+# (b4)
+Delta12 = 2 / (d * (d + 2)) / half * one_a / sp.sqrt(ts) / (t1 * t2) ** sp.Rational(3, 2) * A
 ratio = (t1 / (t2 * ts)) ** sp.Rational(3, 2)
 nu11 = 1 / (d * (d + 2)) * half * one_a * ratio * (E - (d + 2) * ts / t1 * A)  # (b5), corrected
 omega12 = Delta12 - zeta                                                     # (a32), gamma_1 = 1
-r = sp.factor(sp.nsimplify(sp.simplify(1 / (1 - omega12 * tau11 / ((nu - zeta / 2) * (nu11 - 3 * zeta / 2))))))
+r = sp.factor(sp.nsimplify(sp.simplify(
+    1 / (1 - omega12 * tau11 / ((nu - zeta / 2) * (nu11 - 3 * zeta / 2))))))
 print("D*[2]/D*[1] =", r)
 num, den = sp.fraction(sp.together(r))
 print("numerator   :", sp.expand(num))

@@ -86,7 +86,7 @@ def main() -> None:
         sep += "---|---|"
     print(head)
     print(sep)
-    for *_, label, v, e, tau, start, wall, prev, f1, f2, f6, f6c in rows:
+    for *_, label, v, e, tau, start, _wall, prev, f1, f2, f6, f6c in rows:
         line = (f"| {label} | {v:.4f} ± {e:.4f} | {tau:.3g} | {start:.1f} | {f1:.4f} | "
                 f"{f2:.4f} | {f6:.4f} | {f6c:.4f} | {100 * (f2 - v) / v:+.2f} % | "
                 f"{100 * (f6 - v) / v:+.2f} % |")

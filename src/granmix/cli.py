@@ -17,14 +17,19 @@ from __future__ import annotations
 import io
 import sys
 import warnings
-from typing import Callable, Sequence
+from collections.abc import Callable, Sequence
 
 import click
 import numpy as np
 
 from . import __version__
-from .cli_options import (mixture_from_options, mixture_options, reference_keyword,
-                          reference_option, write_rows)
+from .cli_options import (
+    mixture_from_options,
+    mixture_options,
+    reference_keyword,
+    reference_option,
+    write_rows,
+)
 from .mixture import ParameterError
 
 __all__ = ["main", "cli"]
@@ -61,7 +66,6 @@ def coefficients(order: str, reference: str, fmt: str, output: str | None, **opt
     from .theory.collision import collision_frequencies
     from .theory.diffusion import diffusion_coefficients
     from .theory.hcs import homogeneous_cooling_state
-
     from .theory.sonine_n import sonine_solution
 
     mix = mixture_from_options(options)

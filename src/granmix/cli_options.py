@@ -8,7 +8,7 @@ from __future__ import annotations
 import csv
 import json
 import math
-from typing import Callable
+from collections.abc import Callable
 
 import click
 import numpy as np
@@ -105,7 +105,8 @@ def mixture_from_options(options: dict) -> Mixture:
         raise ParameterError(f"dimension must be an integer >= 2, got {dims.tolist()}")
     names = list(axes)
     grids = dict(zip(names, (g.ravel() for g in np.meshgrid(*axes.values(), indexing="ij"))))
-    alphas = [grids[n] if n in grids else grids["alpha"] for n in ("alpha_11", "alpha_22", "alpha_12")]
+    alphas = [grids[n] if n in grids else grids["alpha"]
+              for n in ("alpha_11", "alpha_22", "alpha_12")]
     return Mixture(grids["dimension"].astype(int), grids["mole_fraction"], grids["mass_ratio"],
                    grids["diameter_ratio"], *alphas)
 

@@ -11,8 +11,13 @@ import warnings
 
 import click
 
-from .cli_options import (mixture_options, reference_keyword, reference_option,
-                          single_mixture_from_options, write_rows)
+from .cli_options import (
+    mixture_options,
+    reference_keyword,
+    reference_option,
+    single_mixture_from_options,
+    write_rows,
+)
 
 __all__ = ["convergence_command"]
 

@@ -44,7 +44,9 @@ def check_range(
     """
     lo_b = "(" if low_open else "["
     hi_b = ")" if high_open else "]"
-    rng = f"{lo_b}{'-inf' if low is None else _fmt(low)}, {'inf' if high is None else _fmt(high)}{hi_b}"
+    lo = "-inf" if low is None else _fmt(low)
+    hi = "inf" if high is None else _fmt(high)
+    rng = f"{lo_b}{lo}, {hi}{hi_b}"
     if isinstance(value, (str, bytes)) or value is None:
         raise ParameterError(f"{name} must be a real number in {rng}, got {value!r}")
     try:
@@ -130,7 +132,8 @@ class Mixture:
             arrays = np.broadcast_arrays(d, *vals.values())
         except ValueError as exc:
             shapes = ", ".join(f"{k}{np.shape(v)}" for k, v in [("dimension", d), *vals.items()])
-            raise ParameterError(f"mixture parameters cannot be broadcast together: {shapes}") from exc
+            raise ParameterError(
+                f"mixture parameters cannot be broadcast together: {shapes}") from exc
         object.__setattr__(self, "dimension", _freeze(arrays[0]))
         for name, arr in zip(vals, arrays[1:]):
             object.__setattr__(self, name, _freeze(arr.astype(float)))

@@ -1,4 +1,5 @@
-r"""BNE/RBNE phase diagrams: the boundary Lambda = 0 in the (sigma_1/sigma_2, m_1/m_2) plane (Sec. 6).
+r"""BNE/RBNE phase diagrams: the boundary Lambda = 0 in the (sigma_1/sigma_2, m_1/m_2) plane
+(Sec. 6).
 
 The thermal diffusion factor Lambda = D'*/(x_1 x_2 D*) (eq. 6.3) is evaluated on a
 rectangular grid of diameter ratio omega = sigma_1/sigma_2 (linear) and mass ratio
@@ -20,9 +21,9 @@ import contourpy
 import numpy as np
 
 from .mixture import Mixture, ParameterError
+from .theory.collision import collision_frequencies
 from .theory.diffusion import diffusion_coefficients
 from .theory.hcs import homogeneous_cooling_state
-from .theory.collision import collision_frequencies
 
 __all__ = ["PhaseDiagram", "phase_diagram", "boundary_mass_ratio"]
 

@@ -1,8 +1,8 @@
 import numpy as np
 import pytest
 
-from granmix.mixture import Mixture
 from granmix.dsmc.run import RunConfig, build_system, start_block
+from granmix.mixture import Mixture
 
 
 def small_system(dimension, scheme, particles=40, seed=3):

@@ -15,10 +15,10 @@ import numpy as np
 import pytest
 from scipy import stats
 
-from granmix.mixture import Mixture
 from granmix.dsmc import measure
 from granmix.dsmc.parallel import run_replicas
 from granmix.dsmc.policy import plan_run
+from granmix.mixture import Mixture
 
 TRUTH = 0.764215  # elastic hard spheres, d = 3 (converged Sonine sequence)
 MEASUREMENTS = 48

@@ -138,8 +138,8 @@ def test_tracer_scheme_leaves_gas_momentum_alone(dimension):
 
 
 def test_elastic_energy_conserved(dimension):
-    from granmix.mixture import Mixture
     from granmix.dsmc.run import RunConfig, build_system, start_block
+    from granmix.mixture import Mixture
 
     mix = Mixture.create(dimension, 0.3, 3.0, 1.7, alpha=1.0)
     rng = np.random.default_rng(5)

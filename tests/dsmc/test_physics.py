@@ -7,14 +7,18 @@ the simulation is wrong.
 """
 
 import math
-from functools import lru_cache
+from functools import cache
 
 import numpy as np
 import pytest
 
+from granmix.dsmc.reference import (
+    cooling_rate_one_component,
+    self_diffusion_first_sonine,
+    sonine_a2_one_component,
+)
 from granmix.mixture import Mixture
-from granmix.dsmc.reference import (cooling_rate_one_component, self_diffusion_first_sonine,
-                                    sonine_a2_one_component)
+
 from .conftest import measured
 
 Z = 4.0  # standard errors allowed
@@ -25,14 +29,14 @@ def _checked(summary):
     return summary["estimates"]
 
 
-@lru_cache(maxsize=None)
+@cache
 def one_component(d, alpha, particles=20_000):
     mix = Mixture.create(d, 0.5, 1.0, 1.0, alpha=alpha)
     est = _checked(measured("self-diffusion", mix, particles=particles, seed=2024))
     return est["hcs"], est["diffusion"]
 
 
-@lru_cache(maxsize=None)
+@cache
 def tracer(d, mass_ratio, diameter_ratio, alpha_22, alpha_12, particles=20_000):
     mix = Mixture.create(d, 0.0, mass_ratio, diameter_ratio, alpha_11=alpha_12,
                          alpha_22=alpha_22, alpha_12=alpha_12)

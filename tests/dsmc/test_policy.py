@@ -1,19 +1,19 @@
 """The run-length policy: a pilot measures the relaxation and correlation times, the plan
 follows from them unless the user overrides (issue: DSMC right in every regime, item 2)."""
 
-from functools import lru_cache
+from functools import cache
 
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from granmix.mixture import Mixture, ParameterError
 from granmix.dsmc import policy
+from granmix.mixture import Mixture, ParameterError
 
 HEAVY = Mixture.create(3, 0.0, 5.0, 0.5, alpha=0.5)
 
 
-@lru_cache(maxsize=None)
+@cache
 def heavy_pilot():
     return policy.run_pilot(HEAVY, "tracer", (0,), seed=5, particles=3000)
 

@@ -8,8 +8,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from granmix.mixture import Mixture, ParameterError
 from granmix.dsmc.run import RunConfig, run_replica
+from granmix.mixture import Mixture, ParameterError
 
 TINY = dict(particles=300, transient=2.0, blocks=3, block_length=2.0, sample_interval=0.5)
 

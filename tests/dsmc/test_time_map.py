@@ -2,16 +2,22 @@
 parameter can break, and its independent check, the real-time runs (issue: DSMC right in
 every regime, items 1 and 4)."""
 
-from functools import lru_cache
+from functools import cache
 
 import numpy as np
 import pytest
 
-from granmix.mixture import Mixture, ParameterError
 from granmix.dsmc import measure
 from granmix.dsmc.policy import Pilot, plan_run, run_pilot
-from granmix.dsmc.run import (RunConfig, advance_and_sample, build_system, replica_generator,
-                              run_replica, start_block)
+from granmix.dsmc.run import (
+    RunConfig,
+    advance_and_sample,
+    build_system,
+    replica_generator,
+    run_replica,
+    start_block,
+)
+from granmix.mixture import Mixture, ParameterError
 
 from .conftest import measured
 
@@ -19,7 +25,7 @@ Z = 4.0
 HEAVY_TRACER = Mixture.create(3, 0.0, 5.0, 0.5, alpha=0.5)  # Fig. 3, mu = 5
 
 
-@lru_cache(maxsize=None)
+@cache
 def _pilot(mixture, scheme, tagged):
     return run_pilot(mixture, scheme, tagged, seed=11, particles=2000)
 
@@ -99,7 +105,7 @@ CROSS_CHECKS = {
 }
 
 
-@lru_cache(maxsize=None)
+@cache
 def _scaled_and_real(case, particles=4000):
     command, (d, x, mu, omega, alpha) = CROSS_CHECKS[case]
     mixture = Mixture.create(d, x, mu, omega, alpha=alpha)

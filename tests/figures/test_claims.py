@@ -7,7 +7,6 @@ docs/figures.md ("Where granmix differs from the text") explains the difference.
 
 from __future__ import annotations
 
-
 import numpy as np
 import pytest
 
@@ -166,7 +165,8 @@ def test_figs7_9_monotonicity_in_x1(mu):
 def test_fig9_size_of_the_dprime_difference():
     # "we observe for instance up to a 500% difference for D' in Fig. 9".
     # granmix: D'[2]/D'[1] is 5.97 (about 500%) at x_1 = 0.7 for mu = 4 and 6.63 at x_1 = 0.2
-    # for mu = 1/3, and grows to 11.1 (x_1 -> 1, mu = 4) and 9.4 (x_1 -> 0, mu = 1/3) at the ends of the
+    # for mu = 1/3, and grows to 11.1 (x_1 -> 1, mu = 4) and 9.4 (x_1 -> 0, mu = 1/3) at the
+    # ends of the
     # x_1 range (docs/figures.md).
     ends = {}
     for mu, x, inner in ((4.0, [0.7, 1.0], 5.97), (1 / 3, [0.2, 0.0], 6.63)):

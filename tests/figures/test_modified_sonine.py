@@ -5,10 +5,19 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from granmix import Mixture, collision_frequencies, cooling_rates, diffusion_coefficients
-from granmix import homogeneous_cooling_state
-from granmix.modified_sonine import (hcs_with_cumulants, modified_collision_frequency,
-                                     modified_first_sonine, van_noije_ernst_a2)
+from granmix import (
+    Mixture,
+    collision_frequencies,
+    cooling_rates,
+    diffusion_coefficients,
+    homogeneous_cooling_state,
+)
+from granmix.modified_sonine import (
+    hcs_with_cumulants,
+    modified_collision_frequency,
+    modified_first_sonine,
+    van_noije_ernst_a2,
+)
 from granmix.modified_sonine.cumulants import _group, _groups, _species_moments
 from granmix.modified_sonine.tables import TEMPLATES, pair_table
 from granmix.quadrature.engine import collision_integral

@@ -20,7 +20,8 @@ def test_collision_rate_of_two_maxwellians(d):
     m_i, m_j, T_i, T_j = 0.7, 1.9, 1.3, 0.6
     a_i, a_j = m_i / (2 * T_i), m_j / (2 * T_j)
     B = a_i * a_j / (a_i + a_j)
-    expected = pi ** ((d - 1) / 2) / gamma((d + 1) / 2) * gamma((d + 1) / 2) / gamma(d / 2) / sqrt(B)
+    expected = (pi ** ((d - 1) / 2) / gamma((d + 1) / 2) * gamma((d + 1) / 2) / gamma(d / 2)
+                / sqrt(B))
     got = collision_integral(lambda v1, v2, p1, p2: np.ones(len(v1)), dimension=d, mass_i=m_i,
                              mass_j=m_j, temperature_i=T_i, temperature_j=T_j, alpha=0.5,
                              sigma=1.0, degree=0)
@@ -32,12 +33,15 @@ def test_momentum_conservation_and_energy_loss(d):
     m_i, m_j, T_i, T_j, alpha = 0.4, 1.1, 0.9, 1.7, 0.6
     kw = dict(dimension=d, mass_i=m_i, mass_j=m_j, temperature_i=T_i, temperature_j=T_j,
               alpha=alpha, sigma=1.3, degree=4)
-    mom = collision_integral(lambda v1, v2, p1, p2: m_i * (p1 - v1)[:, 0] + m_j * (p2 - v2)[:, 0], **kw)
+    mom = collision_integral(
+        lambda v1, v2, p1, p2: m_i * (p1 - v1)[:, 0] + m_j * (p2 - v2)[:, 0], **kw)
     mom_sq = collision_integral(
-        lambda v1, v2, p1, p2: (m_i * (p1 - v1) + m_j * (p2 - v2))[:, 0] ** 2 + 0 * _dot(v1, v1), **kw)
+        lambda v1, v2, p1, p2: (m_i * (p1 - v1) + m_j * (p2 - v2))[:, 0] ** 2
+        + 0 * _dot(v1, v1), **kw)
     assert abs(mom) < 1e-12 and abs(mom_sq) < 1e-12
     # energy loss of one collision: -(1-alpha^2) m_red (sigma.g)^2 / 2; its average weighted by
-    # (sigma.g) gives -(1-alpha^2)/2 m_red <(sigma.g)^3>, compare with the integrand written directly
+    # (sigma.g) gives -(1-alpha^2)/2 m_red <(sigma.g)^3>, compare with the integrand written
+    # directly
     m_red = m_i * m_j / (m_i + m_j)
     loss = collision_integral(
         lambda v1, v2, p1, p2: 0.5 * (m_i * _dot(p1, p1) + m_j * _dot(p2, p2)
@@ -170,14 +174,15 @@ def test_cumulant_weighted_brackets_against_direct_engine_calls():
         for k in range(order):
             for p, (wfun) in enumerate((lambda v1, v2: lag.sonine_s2(c2(v1, a_i), d),
                                         lambda v1, v2: lag.sonine_s2(c2(v2, a_j), d))):
-                def self_int(v1, v2, v1pp, v2pp):
+                def self_int(v1, v2, v1pp, v2pp, l=l, k=k, wfun=wfun):
                     change = xi(v1pp, a_i, l) - xi(v1, a_i, l)
                     return wfun(v1, v2) * np.einsum("ij,ij->i", xi(v1, a_i, k), change)
 
-                def partner_int(v1, v2, v1pp, v2pp):
+                def partner_int(v1, v2, v1pp, v2pp, l=l, k=k, wfun=wfun):
                     change = xi(v1pp, a_i, l) - xi(v1, a_i, l)
                     return wfun(v1, v2) * np.einsum("ij,ij->i", xi(v2, a_j, k), change)
 
-                for fn, got in ((self_int, br.self_w[p][l, k]), (partner_int, br.partner_w[p][l, k])):
+                for fn, got in ((self_int, br.self_w[p][l, k]),
+                                (partner_int, br.partner_w[p][l, k])):
                     exact = collision_integral(fn, dimension=d, degree=4 * order + 2, **kw)
                     assert got == pytest.approx(exact, rel=1e-11, abs=1e-13)

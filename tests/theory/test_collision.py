@@ -17,7 +17,8 @@ KEYS = ["nu", "tau_11", "tau_12", "tau_22", "tau_21", "Delta_12", "Delta_21",
 def test_closed_forms_match_definitions(dimension, seed):
     mix = random_mixtures(seed, 6, dimension, alpha_min=0.2, log10_mass=1.5, log10_size=0.8)
     rng = np.random.default_rng(seed + 100)
-    gammas = np.exp(rng.uniform(-1.0, 1.0, mix.shape))  # any temperature ratio, not only the HCS one
+    # any temperature ratio, not only the HCS one
+    gammas = np.exp(rng.uniform(-1.0, 1.0, mix.shape))
     closed = collision_frequencies(mix, gammas).as_dict()
     quad = {k: np.empty(mix.shape) for k in KEYS}
     for i in range(mix.size):

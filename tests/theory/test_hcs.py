@@ -33,7 +33,7 @@ def test_agrees_with_scalar_brentq():
     gam = temperature_ratio(mix)
     for i in range(mix.size):
         m = mix[i]
-        f = lambda lg: float(np.subtract(*cooling_rates(m, np.exp(lg))))  # noqa: E731
+        f = lambda lg, m=m: float(np.subtract(*cooling_rates(m, np.exp(lg))))  # noqa: E731
         ref = np.exp(brentq(f, -30, 30, xtol=1e-15))
         assert gam[i] == pytest.approx(ref, rel=1e-11)
 

@@ -5,12 +5,21 @@ import warnings
 import numpy as np
 import pytest
 
-from granmix import (Mixture, diffusion_coefficients, evaluate_both, homogeneous_cooling_state,
-                     self_diffusion_coefficient)
+from granmix import (
+    Mixture,
+    diffusion_coefficients,
+    evaluate_both,
+    homogeneous_cooling_state,
+    self_diffusion_coefficient,
+)
 from granmix.quadrature.brackets import reduced_frequencies_by_quadrature
 from granmix.theory.collision import CollisionFrequencies, collision_frequencies
-from granmix.theory.sonine import (first_sonine, hurwitz_stable, second_sonine_system,
-                                   solve_second_sonine)
+from granmix.theory.sonine import (
+    first_sonine,
+    hurwitz_stable,
+    second_sonine_system,
+    solve_second_sonine,
+)
 
 from ..conftest import assert_close_report, random_mixtures
 
@@ -145,7 +154,8 @@ def test_sonine_amplitudes_under_species_exchange():
     mix = random_mixtures(43, 50, 3, x_range=(0, 1))
     r, s = diffusion_coefficients(mix, 2), diffusion_coefficients(mix.swapped(), 2)
     ok = r.flags == 0
-    for k1, k2, sign in [("x_1_a_12_star", "x_2_a_22_star", -1), ("x_1_b_12_star", "x_2_b_22_star", 1),
+    for k1, k2, sign in [("x_1_a_12_star", "x_2_a_22_star", -1),
+                         ("x_1_b_12_star", "x_2_b_22_star", 1),
                          ("x_1_c_12_star", "x_2_c_22_star", 1)]:
         assert np.allclose(r.sonine[k1][ok], sign * s.sonine[k2][ok], rtol=1e-8, atol=1e-13)
         assert np.allclose(r.sonine[k2][ok], sign * s.sonine[k1][ok], rtol=1e-8, atol=1e-13)
@@ -224,8 +234,12 @@ def test_heavy_tracer_with_unstable_pressure_diffusion_keeps_its_diffusion_coeff
 
 
 def test_flagged_points_are_nan_with_warning():
-    from granmix.theory.sonine import (FLAG_NEGATIVE_D, FLAG_SINGULAR, FLAG_UNSTABLE,
-                                       FLAG_UNSTABLE_DIFFUSION)
+    from granmix.theory.sonine import (
+        FLAG_NEGATIVE_D,
+        FLAG_SINGULAR,
+        FLAG_UNSTABLE,
+        FLAG_UNSTABLE_DIFFUSION,
+    )
 
     # strong dissipation and large mass disparity reach outside the domain of the normal solution
     mix = random_mixtures(71, 3000, 3, alpha_min=0.05, log10_mass=3, x_range=(0, 1))

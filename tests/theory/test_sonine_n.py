@@ -76,7 +76,8 @@ def test_elastic_isotopic_thermal_diffusion_converges_with_the_order():
     # a few percent with shrinking increments
     mix = Mixture.create(3, 0.5, 1.001, 1.0, alpha=1.0)
     ref = 105 / 118 * 0.001 / 2.001
-    r = np.array([float(sonine_solution(mix, n).thermal_diffusion_factor) / ref for n in (2, 3, 4, 5)])
+    r = np.array([float(sonine_solution(mix, n).thermal_diffusion_factor) / ref
+                  for n in (2, 3, 4, 5)])
     assert r[0] == pytest.approx(1.0, abs=1e-6)
     steps = np.diff(r)
     assert np.all(steps > 0) and np.all(np.diff(steps) < 0)

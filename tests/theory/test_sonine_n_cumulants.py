@@ -151,7 +151,7 @@ def test_sources_against_direct_velocity_integration(d):
         V = np.linspace(0, 12 * np.sqrt(gam[1] / m[i]), 60001)
         area = 2 * np.pi ** (d / 2) / Gamma(d / 2)
 
-        def f0(k, V=V):
+        def f0(k, V=V, i=i, gam=gam, xs=xs, a2=a2):
             c2 = m[i] * V**2 / (2 * gam[k])
             return (xs[k] * (m[i] / (2 * np.pi * gam[k])) ** (d / 2) * np.exp(-c2)
                     * (1 + a2[k] * sonine_s2(c2, d)))

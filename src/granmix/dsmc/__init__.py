@@ -9,6 +9,6 @@
 See docs/dsmc.md for the algorithm and the units.
 """
 
-from .run import RunConfig, ReplicaResult, run_replica
+from .run import ReplicaResult, RunConfig, run_replica
 
 __all__ = ["RunConfig", "ReplicaResult", "run_replica"]

@@ -169,7 +169,8 @@ else:
 
     @intrinsic
     def _prefetch(typingctx, arr, row):
-        """Software prefetch of the cache line holding arr[row, 0] (a hint; no effect on results)."""
+        """Software prefetch of the cache line holding arr[row, 0] (a hint; no effect on
+        results)."""
         sig = types.void(arr, row)
 
         def codegen(context, builder, signature, args):
@@ -192,7 +193,7 @@ else:
 
 @njit(cache=True, inline="always")
 def _impulse(d, g, gg, key, n, out):
-    """Write J = (sigma.g) sigma into ``out`` for sigma drawn with density ~ (sigma.g)Theta(sigma.g).
+    """Write J = (sigma.g) sigma into ``out``, sigma drawn with density ~ (sigma.g)Theta(sigma.g).
 
     Uses draws n, n+1, ... of stream ``key`` and returns the next unused counter.
     d = 2: sin(theta) = 2u - 1 is the exact inverse CDF of the density cos(theta)/2 on

@@ -30,8 +30,14 @@ from ..mixture import ParameterError
 from .parallel import default_workers
 from .policy import PILOT_PARTICLES
 from .run import TIME_MODES
-from .study import (COMMANDS, command_mixture, pilot_key, plan_measurement, read_pilot,
-                    run_measurement)
+from .study import (
+    COMMANDS,
+    command_mixture,
+    pilot_key,
+    plan_measurement,
+    read_pilot,
+    run_measurement,
+)
 
 __all__ = ["dsmc", "main", "EXIT_NOT_CONVERGED"]
 
@@ -236,8 +242,14 @@ class _Status:
 
 def _run_with_progress(command, plan, replicas, out_dir, resume, workers, scheduler,
                        local_cluster, quiet, key):
-    from rich.progress import (BarColumn, MofNCompleteColumn, Progress, TextColumn,
-                               TimeElapsedColumn, TimeRemainingColumn)
+    from rich.progress import (
+        BarColumn,
+        MofNCompleteColumn,
+        Progress,
+        TextColumn,
+        TimeElapsedColumn,
+        TimeRemainingColumn,
+    )
 
     total = replicas * (plan.config.blocks + 1)
     state = {}

@@ -17,9 +17,9 @@ from __future__ import annotations
 
 import os
 import queue as _queue
+from collections.abc import Callable, Sequence
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from multiprocessing import get_context
-from typing import Callable, Sequence
 
 from .run import ReplicaResult, RunConfig, run_replica
 

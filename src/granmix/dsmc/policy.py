@@ -14,9 +14,10 @@ slope approaches D* as exp(-S/tau)). Neither time is known before the run, so:
 2. :func:`plan_run` turns the pilot into a :class:`~granmix.dsmc.run.RunConfig`: block
    length L = 2 x ``WINDOW_MARGIN`` x ``WINDOW_START`` x tau = 24 tau (the window [L/2, L]
    starts 12 pilot correlation times in, a margin over the 10 that the diagnostics demand of
-   the production run's own, re-measured correlation time), a transient of max(15 relaxation times, 10 correlation times, 20 collisions per
-   particle), at least ``MIN_BLOCKS`` blocks in all, a sample interval of 0.5/nu_0 (coarser
-   only beyond 800 samples per block). Every value the user gives overrides the policy's,
+   the production run's own, re-measured correlation time), a transient of max(15
+   relaxation times, 10 correlation times, 20 collisions per particle), at least
+   ``MIN_BLOCKS`` blocks in all, a sample interval of 0.5/nu_0 (coarser only beyond 800
+   samples per block). Every value the user gives overrides the policy's,
    and the plan records which values came from where, in correlation times.
 
 The diagnostics of the production run (:func:`granmix.dsmc.measure.assess`) re-measure the
@@ -30,8 +31,8 @@ from __future__ import annotations
 
 import math
 import time as _time
+from collections.abc import Callable, Sequence
 from dataclasses import asdict, dataclass, field
-from typing import Callable, Sequence
 
 import numpy as np
 from scipy.integrate import trapezoid
@@ -40,8 +41,16 @@ from scipy.optimize import curve_fit
 from ..mixture import Mixture, ParameterError
 from . import measure
 from .measure import MIN_BLOCKS, WINDOW_START
-from .run import (RunConfig, advance_and_sample, block_start_vacf, build_system,
-                  nominal_collision_frequency, replica_generator, species_counts, start_block)
+from .run import (
+    RunConfig,
+    advance_and_sample,
+    block_start_vacf,
+    build_system,
+    nominal_collision_frequency,
+    replica_generator,
+    species_counts,
+    start_block,
+)
 
 __all__ = ["POLICY_VERSION", "Pilot", "Plan", "run_pilot", "plan_run", "relaxation_time",
            "PILOT_PARTICLES", "TRANSIENT_RELAXATIONS"]
@@ -129,7 +138,7 @@ class Pilot:
         return asdict(self)
 
     @classmethod
-    def from_dict(cls, d: dict) -> "Pilot":
+    def from_dict(cls, d: dict) -> Pilot:
         return cls(**d)
 
 

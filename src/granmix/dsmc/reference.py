@@ -16,8 +16,7 @@ import warnings
 import numpy as np
 
 from ..mixture import Mixture
-from ..theory.sonine import (FLAG_NEGATIVE_D, FLAG_SINGULAR, FLAG_UNSTABLE,
-                             FLAG_UNSTABLE_DIFFUSION)
+from ..theory.sonine import FLAG_NEGATIVE_D, FLAG_SINGULAR, FLAG_UNSTABLE, FLAG_UNSTABLE_DIFFUSION
 
 __all__ = ["sonine_a2_one_component", "cooling_rate_one_component",
            "self_diffusion_first_sonine", "theory_values"]

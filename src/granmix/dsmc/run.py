@@ -51,8 +51,8 @@ import hashlib
 import json
 import math
 import os
+from collections.abc import Callable
 from dataclasses import asdict, dataclass, field
-from typing import Callable
 
 import numpy as np
 from scipy.special import gammaln
@@ -121,7 +121,8 @@ class RunConfig:
             raise ParameterError(f"DSMC needs a scalar mixture, got parameter shape {m.shape}")
         if int(m.dimension) not in (2, 3):
             raise ParameterError(
-                f"dimension must be 2 or 3 for DSMC (hard disks or spheres), got {int(m.dimension)}")
+                "dimension must be 2 or 3 for DSMC (hard disks or spheres), got "
+                f"{int(m.dimension)}")
         if self.scheme not in SCHEMES:
             raise ParameterError(f"scheme must be one of {SCHEMES}, got {self.scheme!r}")
         if self.time not in TIME_MODES:
@@ -192,7 +193,8 @@ def _beta(d: int) -> float:
 
 
 def nominal_collision_frequency(mixture: Mixture, scheme: str = "mixture") -> np.ndarray:
-    r"""Collision frequency per particle of each species, reduced by nu_0, for Maxwellians at T_1 = T_2.
+    r"""Collision frequency per particle of each species, reduced by nu_0, for Maxwellians at
+    T_1 = T_2.
 
     .. math:: \nu_i/\nu_0 = \sum_j n_j\sigma_{ij}^{d-1}\beta_d\langle|g_{ij}|\rangle/\nu_0,\quad
               \langle|g_{ij}|\rangle=\sqrt{2T(1/m_i+1/m_j)}\,\Gamma(\tfrac{d+1}2)/\Gamma(\tfrac d2)

@@ -21,6 +21,7 @@ import hashlib
 import json
 import time
 from pathlib import Path
+
 import numpy as np
 
 from .. import __version__
@@ -30,8 +31,12 @@ from . import _kernels as K
 from . import measure
 from .parallel import run_replicas
 from .policy import PILOT_PARTICLES, POLICY_VERSION, Pilot, Plan, plan_run
-from .reference import (cooling_rate_one_component, self_diffusion_first_sonine,
-                        sonine_a2_one_component, theory_values)
+from .reference import (
+    cooling_rate_one_component,
+    self_diffusion_first_sonine,
+    sonine_a2_one_component,
+    theory_values,
+)
 from .run import ReplicaResult, RunConfig
 
 __all__ = ["COMMANDS", "ESTIMATORS", "command_mixture", "plan_measurement", "run_measurement",

@@ -9,8 +9,15 @@ each and :mod:`granmix.figures.report` the HTML report.
 
 from __future__ import annotations
 
-from . import (alpha_dependence, concentration, convergence, phase, segregation, self_diffusion,
-               tracer)
+from . import (
+    alpha_dependence,
+    concentration,
+    convergence,
+    phase,
+    segregation,
+    self_diffusion,
+    tracer,
+)
 from .base import FigureSpec
 
 GROUPS = {
@@ -36,4 +43,5 @@ def figure_by_name(name: str) -> FigureSpec:
         if key in (spec.name, str(spec.number), f"fig{spec.number}", f"fig{spec.number:02d}"):
             return spec
     known = ", ".join(s.name for s in FIGURES)
-    raise KeyError(f"unknown figure {name!r}; known: {known} (or their numbers 1-{FIGURES[-1].number})")
+    raise KeyError(f"unknown figure {name!r}; known: {known} "
+                   f"(or their numbers 1-{FIGURES[-1].number})")

@@ -8,8 +8,9 @@ Keys without a colon hold metadata (0-d arrays, e.g. ``"dsmc_status"``).
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any, Callable
+from typing import Any
 
 import numpy as np
 

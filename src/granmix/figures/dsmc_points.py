@@ -212,8 +212,7 @@ def _record(req: DSMCRequest, summary: dict, wall: float) -> dict:
 
 def _simulate(req: DSMCRequest, run_dir: Path) -> dict:
     """Measure ``req`` through :mod:`granmix.dsmc.study` in ``run_dir`` (resumable)."""
-    from granmix.dsmc.study import (pilot_key, plan_measurement, read_pilot,
-                                    run_measurement)
+    from granmix.dsmc.study import pilot_key, plan_measurement, read_pilot, run_measurement
 
     s = SCALES[req.scale]
     mix = req.mixture()

@@ -174,7 +174,8 @@ def _h12(data):
     for mu in FIG12_MASS_RATIOS:
         cur = curve(data, f"fig12, mu={_MU_LABEL[mu]}")
         sel = cur["alpha"] >= 0.5
-        rows.append((f"Fig. 12: max |Lambda(alpha)/Lambda(1)|, alpha in [0.5,1], mu={_MU_LABEL[mu]}",
+        rows.append(("Fig. 12: max |Lambda(alpha)/Lambda(1)|, alpha in [0.5,1], "
+                     f"mu={_MU_LABEL[mu]}",
                      f"{np.nanmax(np.abs(cur['Lambda_ratio'][sel])):.3f}",
                      "|Lambda(alpha)| < |Lambda(1)|"))
     return rows

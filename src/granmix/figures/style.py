@@ -14,7 +14,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 
-import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.pyplot as plt
 
 __all__ = ["APPROXIMATIONS", "COLORS", "RC", "new_figure", "sonine_line", "dsmc_points",
            "approximation_legend", "note", "SINGLE", "DOUBLE"]

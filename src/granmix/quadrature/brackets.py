@@ -6,7 +6,8 @@ This module is the independent reference for the closed forms in
 (3.9)-(3.10) between Maxwellians at the partial temperatures, following the definitions
 
 * (a11) :math:`\nu`, (a12)-(a13) :math:`\tau_{ii}, \tau_{ij}`,
-* (a23)-(a24) :math:`\lambda_{ii}, \lambda_{ij}` and :math:`\Delta_{12}=\lambda_{11}-\delta\gamma\lambda_{12}`,
+* (a23)-(a24) :math:`\lambda_{ii}, \lambda_{ij}` and
+  :math:`\Delta_{12}=\lambda_{11}-\delta\gamma\lambda_{12}`,
 * (a25)-(a26) :math:`\nu_{ii}, \nu_{ij}`,
 * (2.12) the partial cooling rates :math:`\zeta_i`.
 
@@ -158,7 +159,8 @@ def _cooling_rate(geom: PairGeometry, i: int) -> float:
     return -total / (d * geom.temperature[i])
 
 
-def reduced_frequencies_by_quadrature(mixture: Mixture, temperature_ratio: float) -> dict[str, float]:
+def reduced_frequencies_by_quadrature(mixture: Mixture,
+                                      temperature_ratio: float) -> dict[str, float]:
     r"""All reduced collision frequencies of Appendix B, from their definitions.
 
     Returns a dict with keys ``nu``, ``tau_11``, ``tau_12``, ``tau_22``, ``tau_21``,

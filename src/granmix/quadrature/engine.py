@@ -54,10 +54,10 @@ moment of the theory.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from functools import lru_cache
 from math import gamma, pi, sqrt
-from typing import Callable
 
 import numpy as np
 from scipy.special import roots_genlaguerre, roots_hermite, roots_sh_jacobi
@@ -108,7 +108,8 @@ def _half_line_rules(alpha_even: float, alpha_odd: float, n: int) -> tuple[np.nd
 
 
 def _cosine_rules(beta: float, n: int) -> tuple[np.ndarray, np.ndarray]:
-    r"""Signed nodes/weights for :math:`\int_0^1 u (1-u^2)^\beta P(u)\,du` (exact for polynomials)."""
+    r"""Signed nodes/weights for :math:`\int_0^1 u (1-u^2)^\beta P(u)\,du` (exact for
+    polynomials)."""
     # even part: (1/2) int_0^1 (1-t)^beta E(t) dt ; weight (1-x)^{p-q} x^{q-1}: q=1, p=beta+1
     te, we = roots_sh_jacobi(n, beta + 1.0, 1.0)
     # odd part P = u O(u^2): (1/2) int_0^1 t^{1/2} (1-t)^beta O(t) dt: q = 3/2, p = beta + 3/2

@@ -6,7 +6,8 @@ The basis of vector trial/test functions of species i is
           \qquad k = 0, 1, \dots, N-1,
 
 orthogonal with respect to the Maxwellian F_i: :math:`\int F_i\,\xi_{i,k}\cdot\xi_{i,l} =
-\delta_{kl} N_k^{(i)}` with :math:`N_k^{(i)} = \frac{2T_i}{m_i}\frac{\Gamma(k+d/2+1)}{k!\,\Gamma(d/2)}`
+\delta_{kl} N_k^{(i)}` with
+:math:`N_k^{(i)} = \frac{2T_i}{m_i}\frac{\Gamma(k+d/2+1)}{k!\,\Gamma(d/2)}`
 (:func:`basis_norms`). For a pair (i, j) the two bracket matrices
 
 .. math::
@@ -195,7 +196,8 @@ def pair_brackets(*, dimension: int, mass_i: float, mass_j: float, temperature_i
     s1, s2 = sonine_s2(x1, d), sonine_s2(x2, d)
     n = order
     self_all = (d_self @ np.concatenate([L1, L1 * s1, L1 * s2]).T) * (pre / a_i)
-    partner_all = (d_partner @ np.concatenate([L2, L2 * s1, L2 * s2]).T) * (pre / np.sqrt(a_i * a_j))
+    partner_all = ((d_partner @ np.concatenate([L2, L2 * s1, L2 * s2]).T)
+                   * (pre / np.sqrt(a_i * a_j)))
     return PairBrackets(self_=self_all[:, :n], partner=partner_all[:, :n],
                         self_w=np.stack([self_all[:, n:2 * n], self_all[:, 2 * n:]]),
                         partner_w=np.stack([partner_all[:, n:2 * n], partner_all[:, 2 * n:]]))

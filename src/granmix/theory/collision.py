@@ -80,7 +80,7 @@ class MixtureArrays:
     alpha_12: np.ndarray
 
     @classmethod
-    def of(cls, mixture: Mixture) -> "MixtureArrays":
+    def of(cls, mixture: Mixture) -> MixtureArrays:
         return cls(
             mixture.dimension.astype(float),
             mixture.x_1,
@@ -93,7 +93,7 @@ class MixtureArrays:
             mixture.alpha_12,
         )
 
-    def with_x_1(self, x_1) -> "MixtureArrays":
+    def with_x_1(self, x_1) -> MixtureArrays:
         return MixtureArrays(self.d, x_1, self.mu_12, self.mu_21, self.s_1, self.s_2,
                              self.alpha_11, self.alpha_22, self.alpha_12)
 
@@ -176,7 +176,8 @@ def _A_B_E_F(s: _Species):
     )
     E = (
         2 * m**2 * ts**2 * q * ((d + 2) * t1 + (d + 5) * t2) / t1**2
-        - m * ts * (beta * ((d + 2) * t1 + (d + 5) * t2) * k / t1**2 - t2 * r / t1 - (d + 2) ** 2 * (1 - a))
+        - m * ts * (beta * ((d + 2) * t1 + (d + 5) * t2) * k / t1**2 - t2 * r / t1
+                    - (d + 2) ** 2 * (1 - a))
         + 3 * (d + 3) * beta**2 * ((d + 2) * t1 + (d + 5) * t2) / t1**2
         + 2 * beta * ((d + 2) ** 2 * t1 + (24 + 11 * d + d**2) * t2) / t1
         + (d + 2) * t2 * ((d + 8) * t1 + (d + 3) * t2) / t1
@@ -184,7 +185,8 @@ def _A_B_E_F(s: _Species):
     )
     F = (
         2 * m**2 * ts**2 * q * ((d + 5) * t1 + (d + 2) * t2) / t2**2
-        - m * ts * (beta * ((d + 5) * t1 + (d + 2) * t2) * k / t2**2 + t1 * r / t2 + (d + 2) ** 2 * (1 - a))
+        - m * ts * (beta * ((d + 5) * t1 + (d + 2) * t2) * k / t2**2 + t1 * r / t2
+                    + (d + 2) ** 2 * (1 - a))
         + 3 * (d + 3) * beta**2 * ((d + 5) * t1 + (d + 2) * t2) / t2**2
         - 2 * beta * ((24 + 11 * d + d**2) * t1 + (d + 2) ** 2 * t2) / t2
         + (d + 2) * t1 * ((d + 3) * t1 + (d + 8) * t2) / t2

@@ -73,7 +73,8 @@ class DiffusionCoefficients:
     thermal_diffusion_factor : Lambda = D'*/(x_1 x_2 D*), eq. (6.3) (limit at x_i = 0).
     sonine : dict of the finite second-Sonine amplitudes x_1 a_12*, x_2 a_22*, x_1 b_12*,
         x_2 b_22*, x_1 c_12*, x_2 c_22* (keys as in :data:`granmix.theory.sonine.UNKNOWNS`);
-        all zero for order 1. The paper's a_{i,2}* = (x_i a_{i,2}*)/x_i, see :meth:`sonine_coefficient`.
+        all zero for order 1. The paper's a_{i,2}* = (x_i a_{i,2}*)/x_i, see
+        :meth:`sonine_coefficient`.
     hcs : :class:`~granmix.theory.hcs.HomogeneousCoolingState` (gamma, zeta*, derivatives).
     frequencies : :class:`~granmix.theory.collision.CollisionFrequencies` (nu*, tau*, ...).
     flags : int bit mask per point (0 = valid); meanings in :data:`FLAG_MEANINGS`. Flagged
@@ -215,7 +216,8 @@ def diffusion_coefficients(
     hcs: HomogeneousCoolingState | None = None,
     frequencies: CollisionFrequencies | None = None,
 ) -> DiffusionCoefficients:
-    """D*, D_p*, D'* and Lambda in the first (``order=1``) or second (``order=2``) Sonine approximation.
+    """D*, D_p*, D'* and Lambda in the first (``order=1``) or second (``order=2``) Sonine
+    approximation.
 
     Parameters
     ----------

@@ -47,7 +47,8 @@ def _hcs_rates(params: MixtureArrays):
 
 
 def _hcs_coefficients(params: MixtureArrays):
-    """(A_1, A_2, B_1, B_2, C_1, C_2) of h(r), and their x_1-derivatives (C_i do not depend on x_1)."""
+    """(A_1, A_2, B_1, B_2, C_1, C_2) of h(r), and their x_1-derivatives (C_i do not depend
+    on x_1)."""
     a1, a2, b1, b2, C1, C2 = _hcs_rates(params)
     x1 = params.x_1
     x2 = 1.0 - x1
@@ -72,8 +73,8 @@ def _log_temperature_ratio(params: MixtureArrays, *, tol: float = 1e-12, max_ite
     sqrt(1 + x_1(gamma-1)) / (prefactor sqrt(mu_12)) leaves, with
     r = gamma mu_21/mu_12 = (T_1/m_1)/(T_2/m_2),
 
-    .. math:: h(r) = A_1\sqrt r - A_2 + \sqrt{1+r}\,\Big[B_1\Big(1 - C_1rac{1+r}{r}\Big)
-              - B_2ig(1 - C_2(1+r)ig)\Big],
+    .. math:: h(r) = A_1\sqrt r - A_2 + \sqrt{1+r}\,\Big[B_1\Big(1 - C_1\frac{1+r}{r}\Big)
+              - B_2\big(1 - C_2(1+r)\big)\Big],
 
     A_1 = sqrt2 x_1 (sigma_1/sigma_12)^{d-1}(1-alpha_11^2), B_1 = 4 x_2 mu_21 (1+alpha_12),
     C_1 = mu_21(1+alpha_12)/2 and the 1 <-> 2 images. h -> -inf as r -> 0 and +inf as

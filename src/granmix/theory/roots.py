@@ -10,7 +10,7 @@ bracket). A point is finished when its Newton step is below ``tol``; that step i
 
 from __future__ import annotations
 
-from typing import Callable
+from collections.abc import Callable
 
 import numpy as np
 

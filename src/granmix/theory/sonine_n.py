@@ -120,7 +120,8 @@ class _System(NamedTuple):
     """The reduced order-N system of one point and what it was made of.
 
     ``M`` X' = ``y`` with X = ``transform`` X' (per family) the unknowns
-    [w, u_{1,k>=1}, u_{2,k>=1}] of each family; ``scale``: sqrt of the Maxwellian norms of the rows (symmetric normalization).
+    [w, u_{1,k>=1}, u_{2,k>=1}] of each family; ``scale``: sqrt of the Maxwellian norms of the
+    rows (symmetric normalization).
     ``full_M``, ``full_y``: all 2N Galerkin rows per family (species-2 l = 0 included) in the
     2N unknowns u_{i,k} per family, and ``P`` the map u = P X (the constraint j_1 = -j_2).
     """
@@ -215,7 +216,7 @@ def _point_system(mix: Mixture, state: _State, order: int, reference: str, *,
         for f, fam in enumerate("ABC"):
             rows = slice(f * n2 + i * N, f * n2 + (i + 1) * N)
 
-            def block(fam_index, sl):
+            def block(fam_index, sl, rows=rows):
                 return (rows, slice(fam_index * n2 + sl.start, fam_index * n2 + sl.stop))
 
             cooling = (_S[fam] + ls)[:, None] * Gi - (ls + a)[:, None] * (shift @ Gi)
