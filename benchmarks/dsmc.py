@@ -2,7 +2,8 @@
 
 1. Compiled kernel: collisions per second per core, d = 3, alpha = 0.5, N = 2e6 particles per
    species (full mixture, x_1 = 0.5, so 4e6 particles), from a Maxwellian start; the same for
-   the previous kernel (``benchmarks/dsmc_previous.py``: one candidate at a time, same
+   the previous kernel (the one-at-a-time kernel of git revision ``PREVIOUS_REVISION``, loaded
+   from git by this script, see :func:`previous_kernel`: one candidate at a time, same
    draws and same result) in the same run, alternating, and for the current kernel on rows
    that straddle cache lines (numpy's default alignment), and the ratios.
 2. A plain vectorized-numpy DSMC of the same physics (same majorant, acceptance and collision
@@ -26,10 +27,12 @@ from __future__ import annotations
 
 import argparse
 import copy
+import importlib.util
 import math
 import os
 import resource
-import sys
+import subprocess
+import tempfile
 import time
 
 import numpy as np
@@ -40,8 +43,36 @@ from granmix.dsmc.parallel import default_workers, run_replicas
 from granmix.dsmc.run import RunConfig, advance, build_system, particle_rows, speed_cut, start_block
 from granmix.mixture import Mixture
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import dsmc_previous
+#: the last one-at-a-time kernel (before the batched kernel of ac75ba2): the frozen baseline.
+#: Its hot loop calls the helper ``_retier`` with array arguments; numba's inlining of such a
+#: call keeps ~5 atomic reference-count increments and decrements per call
+#: (``NRT_incref``/``NRT_decref``, visible with ``collide_until.inspect_asm``), about 100 ns per
+#: collision: the largest single cost of that kernel, removed in the current one.
+PREVIOUS_REVISION = "d176ad805768150dfbd11cf83a811768320b93c6"
+
+
+def previous_kernel():
+    """The kernel module of ``PREVIOUS_REVISION``, read from git and imported from a temporary
+    file: a true frozen copy that imports nothing of the current package (None, with the
+    reason printed, where the checkout has no git history)."""
+    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    try:
+        text = subprocess.run(
+            ["git", "-C", root, "show", f"{PREVIOUS_REVISION}:src/granmix/dsmc/_kernels.py"],
+            capture_output=True, text=True, check=True).stdout
+    except (OSError, subprocess.CalledProcessError) as exc:
+        print(f"[1] previous kernel not available ({exc}); its comparisons are skipped")
+        return None
+    path = os.path.join(tempfile.mkdtemp(prefix="granmix_previous_"), "previous_kernels.py")
+    with open(path, "w") as fh:
+        fh.write(text)
+    spec = importlib.util.spec_from_file_location("granmix_previous_kernels", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+_PREVIOUS = None
 
 
 def _misaligned_copy(P: np.ndarray) -> np.ndarray:
@@ -56,7 +87,7 @@ def _misaligned_copy(P: np.ndarray) -> np.ndarray:
 
 def advance_previous(sysm, s_target: float, max_collisions: int = 2**62) -> None:
     """``run.advance`` with the previous (one-at-a-time) kernel: same arguments, same tiers."""
-    dsmc_previous.collide_until(
+    _PREVIOUS.collide_until(
         sysm.P, sysm.d, sysm.off, sysm.masses, sysm.cls_i, sysm.cls_j, sysm.cls_K,
         sysm.cls_alpha, sysm.cls_update_b, sysm.cls_heat, sysm.vmax, speed_cut(sysm),
         sysm.clock, sysm.s_coeff, float(s_target), int(max_collisions), sysm.rng_state,
@@ -213,15 +244,18 @@ def main() -> None:
     ap.add_argument("--check", action="store_true",
                     help="first check that the current and previous kernels agree bit for bit")
     args = ap.parse_args()
-    if args.check and not check_identical():
+    global _PREVIOUS
+    _PREVIOUS = previous_kernel()
+    if args.check and _PREVIOUS is not None and not check_identical():
         print("[0] MISMATCH between the current and the previous kernel")
     per_species = 2_000_000
     N = 2 * per_species
     s_len = 0.2 if args.quick else 1.0
     print(f"load: {os.getloadavg()[0]:.2f} {os.getloadavg()[1]:.2f} (1, 5 min) on "
           f"{os.cpu_count()} cores")
-    variants = {"new": dict(), "previous": dict(previous=True),
-                "new, unaligned rows": dict(aligned=False)}
+    variants = {"new": dict(), "new, unaligned rows": dict(aligned=False)}
+    if _PREVIOUS is not None:
+        variants["previous"] = dict(previous=True)
     runs = {name: [] for name in variants}
     for _ in range(1 if args.quick else 2):
         for name, kw in variants.items():
@@ -233,9 +267,10 @@ def main() -> None:
                   f"{dt:.2f} s; {1 / acc:.2f} candidates per collision; set-up {setup:.2f} s)")
     best = {k: max(r[0] for r in v) for k, v in runs.items()}
     rate, nbytes = best["new"], runs["new"][0][5]
-    print(f"[1] ratio new/previous (best of each, same aligned rows): "
-          f"{best['new'] / best['previous']:.2f}; new aligned/unaligned rows: "
-          f"{best['new'] / best['new, unaligned rows']:.2f}")
+    if "previous" in best:
+        print(f"[1] ratio new/previous (best of each, same aligned rows): "
+              f"{best['new'] / best['previous']:.2f}")
+    print(f"[1] new aligned/unaligned rows: {best['new'] / best['new, unaligned rows']:.2f}")
     cand = 1 / runs["new"][0][1]
     np_n = 200_000
     np_rate, np_done, np_dt = numpy_reference_rate(np_n, 300_000 if args.quick else 1_000_000)

@@ -100,8 +100,9 @@ rows. A change of the cell table (a raised speed bound or a grown fast list, rar
 start) ends the batch and the next one starts at the next candidate. Hence the process, the
 draws consumed and the result are those of the one-at-a-time kernel bit for bit
 (``tests/dsmc/test_kernels.py``; ``benchmarks/dsmc.py --check`` compares with the previous
-one-at-a-time kernel, ``benchmarks/dsmc_previous.py``). The cell choice is branch free (a
-mispredicted jump per candidate cost more than the whole mapping).
+one-at-a-time kernel, that of git revision d176ad8, which the benchmark loads from git). The
+cell choice is branch free (a mispredicted jump per candidate cost more than the whole
+mapping).
 """
 
 from __future__ import annotations
