@@ -66,23 +66,18 @@ def coefficients(order: str, reference: str, fmt: str, output: str | None, **opt
     from .theory.collision import collision_frequencies
     from .theory.diffusion import diffusion_coefficients
     from .theory.hcs import homogeneous_cooling_state
-    from .theory.sonine_n import sonine_solution
 
     mix = mixture_from_options(options)
     orders = _parse_orders(order)
     ref = reference_keyword(reference)
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", RuntimeWarning)
-        if ref == "maxwellian":
-            hcs = homogeneous_cooling_state(mix)
-            freq = collision_frequencies(mix, hcs.temperature_ratio)
-            results = {o: (diffusion_coefficients(mix, o, hcs=hcs, frequencies=freq) if o <= 2
-                           else sonine_solution(mix, o)) for o in orders}
-        else:  # every order from the quadrature-assembled system (N = 1: modified first Sonine)
-            from .modified_sonine import hcs_with_cumulants
-
-            hcs = hcs_with_cumulants(mix)
-            results = {o: sonine_solution(mix, o, reference=ref) for o in orders}
+        hints = {}
+        if ref == "maxwellian":  # solve the HCS once for all orders
+            h = homogeneous_cooling_state(mix)
+            hints = dict(hcs=h, frequencies=collision_frequencies(mix, h.temperature_ratio))
+        results = {o: diffusion_coefficients(mix, o, reference=ref, **hints) for o in orders}
+    hcs = results[orders[0]].hcs
     for w in caught:
         click.echo(f"warning: {w.message}", err=True)
     cols: dict[str, np.ndarray] = {k: v for k, v in mix.as_dict().items()}

@@ -89,16 +89,16 @@ def convergence_table(mixture: Mixture, orders=range(1, 7), *,
     fields = ("D_star", "D_p_star", "D_prime_star", "thermal_diffusion_factor")
     cols = {f: np.full(len(orders), np.nan) for f in fields + ("condition",)}
     flags = np.zeros(len(orders), dtype=np.int64)
-    closed = reference == "maxwellian"
     for k, n in enumerate(orders):
-        with warnings.catch_warnings():
-            if n <= 2 and closed:  # only the condition number is taken from the order-N route
+        result = diffusion_coefficients(point, n, reference=reference)
+        condition = result.condition
+        if condition is None:  # the closed forms assemble no order-N system: take its number
+            with warnings.catch_warnings():
                 warnings.simplefilter("ignore", RuntimeWarning)
-            order_n = sonine_solution(point, n, reference=reference)
-        result = diffusion_coefficients(point, n) if (n <= 2 and closed) else order_n
+                condition = sonine_solution(point, n, reference=reference).condition
         for f in fields:
             cols[f][k] = float(np.reshape(getattr(result, f), -1)[0])
-        cols["condition"][k] = float(np.reshape(order_n.condition, -1)[0])
+        cols["condition"][k] = float(np.reshape(condition, -1)[0])
         flags[k] = int(np.reshape(result.flags, -1)[0])
     return ConvergenceTable(point, np.array(orders), cols["D_star"], cols["D_p_star"],
                             cols["D_prime_star"], cols["thermal_diffusion_factor"],

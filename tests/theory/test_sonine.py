@@ -258,9 +258,23 @@ def test_flagged_points_are_nan_with_warning():
         assert np.all(r.D_star[ok] > 0)
 
 
-def test_order_is_validated():
-    with pytest.raises(ValueError, match="order must be 1 or 2"):
-        diffusion_coefficients(Mixture.create(3, 0.5), order=3)
+def test_order_is_validated_and_any_order_is_one_call():
+    """One entry point for every order (issue 11): N >= 3 (and the cumulant reference) is the
+    order-N solution; bad orders and references are refused naming the parameter. (Before,
+    order=3 raised "order must be 1 or 2" while `granmix coefficients --order 3` worked.)"""
+    from granmix.theory.sonine_n import sonine_solution
+
+    mix = Mixture.create(3, 0.3, 2.0, 1.5, alpha=0.7)
+    r = diffusion_coefficients(mix, order=3)
+    ref = sonine_solution(mix, 3)
+    assert r.order == 3 and r.reference == "maxwellian" and r.frequencies is None
+    for k in ("D_star", "D_p_star", "D_prime_star", "thermal_diffusion_factor", "condition"):
+        assert np.array_equal(getattr(r, k), getattr(ref, k)), k
+    for bad in (0, -1, 2.5, True, "2"):
+        with pytest.raises(ValueError, match="order must be an integer >= 1"):
+            diffusion_coefficients(mix, order=bad)
+    with pytest.raises(ValueError, match="reference must be one of"):
+        diffusion_coefficients(mix, order=2, reference="gaussian")
 
 
 def test_spectrum_structure_used_by_the_stability_test(dimension):

@@ -91,3 +91,28 @@ def test_lambda_at_the_tracer_ends_matches_the_analytic_limits():
         closed = _quiet(evaluate_both, mix)[order - 1].thermal_diffusion_factor
         assert np.allclose(general, closed, rtol=1e-6)
     assert np.all(np.isfinite(_quiet(sonine_solution, mix, 3).thermal_diffusion_factor))
+
+
+@pytest.mark.parametrize("reference", ["maxwellian", "hcs_cumulants"])
+def test_exchange_maps_the_amplitudes_as_the_near_pure_refinement_assumes(reference):
+    from granmix.theory.sonine_n import _from_the_exchanged_mixture
+
+    m = Mixture(3, 0.3, 2.0, 1.5, 0.8, 0.7, 0.9)
+    direct = sonine_solution(m, 3, reference=reference)
+    amps = np.full((1, 3, 5), np.nan)
+    cond, flags = np.full(1, np.nan), np.zeros(1, dtype=np.int64)
+    flat = Mixture(*(np.reshape(v, -1) for v in m.as_dict().values()))
+    _from_the_exchanged_mixture(flat, 3, reference, amps, cond, flags, np.array([0]))
+    assert np.allclose(amps[0], direct.amplitudes, rtol=1e-9, atol=1e-14)
+
+
+def test_near_pure_species_one_has_no_cancellation_in_the_fluxes():
+    """0 < x_2 << 1: D_p*, D'* = O(x_2) and Lambda are smooth up to x_1 = 1 (they came with a
+    relative error eps/x_2 from the direct solve: Lambda 0.7 % off at x_2 = 1e-14)."""
+    xs = 1 - np.array([1e-5, 1e-7, 1e-10, 1e-14])
+    r = sonine_solution(Mixture(3, xs, 2.0, 1.5, 0.8, 0.7, 0.9), 3)
+    end = sonine_solution(Mixture(3, 1.0, 2.0, 1.5, 0.8, 0.7, 0.9), 3)
+    x2 = 1 - xs
+    assert np.allclose(r.thermal_diffusion_factor, end.thermal_diffusion_factor, rtol=1e-5)
+    assert np.allclose(r.D_prime_star / x2, r.D_prime_star[0] / x2[0], rtol=1e-4)
+    assert np.allclose(r.D_p_star / x2, r.D_p_star[0] / x2[0], rtol=1e-4)

@@ -75,10 +75,21 @@ class DiffusionCoefficients:
         x_2 b_22*, x_1 c_12*, x_2 c_22* (keys as in :data:`granmix.theory.sonine.UNKNOWNS`);
         all zero for order 1. The paper's a_{i,2}* = (x_i a_{i,2}*)/x_i, see
         :meth:`sonine_coefficient`.
-    hcs : :class:`~granmix.theory.hcs.HomogeneousCoolingState` (gamma, zeta*, derivatives).
-    frequencies : :class:`~granmix.theory.collision.CollisionFrequencies` (nu*, tau*, ...).
+    hcs : the HCS of the reference: :class:`~granmix.theory.hcs.HomogeneousCoolingState`
+        (gamma, zeta*, derivatives) for ``reference="maxwellian"``,
+        :class:`~granmix.modified_sonine.CumulantHCS` (also a_2,1, a_2,2) for
+        ``"hcs_cumulants"``.
+    frequencies : :class:`~granmix.theory.collision.CollisionFrequencies` (nu*, tau*, ...) of
+        the closed forms; None for the order-N solution.
     flags : int bit mask per point (0 = valid); meanings in :data:`FLAG_MEANINGS`. Flagged
         points are NaN and a RuntimeWarning names the reason.
+    reference : ``"maxwellian"`` or ``"hcs_cumulants"``, the reference distributions of the
+        expansion (:func:`granmix.theory.sonine_n.sonine_solution`).
+    condition : the order-N solution's condition number per point (None for the closed
+        forms, which do not assemble that system).
+    amplitudes : the order-N solution's Laguerre amplitudes, shape (*mixture.shape, 3, 2N-1)
+        (:class:`granmix.theory.sonine_n.SonineOrderN`); None for the closed forms, whose
+        amplitudes are in ``sonine``.
     """
 
     mixture: Mixture
@@ -88,9 +99,12 @@ class DiffusionCoefficients:
     D_prime_star: np.ndarray
     thermal_diffusion_factor: np.ndarray
     sonine: dict
-    hcs: HomogeneousCoolingState
-    frequencies: CollisionFrequencies
+    hcs: object
+    frequencies: CollisionFrequencies | None
     flags: np.ndarray
+    reference: str = "maxwellian"
+    condition: np.ndarray | None = None
+    amplitudes: np.ndarray | None = None
 
     @property
     def Lambda(self) -> np.ndarray:
@@ -118,10 +132,13 @@ class DiffusionCoefficients:
             cols[k] = np.broadcast_to(getattr(self, k), shape).ravel()
         for k, v in self.hcs.as_dict().items():
             cols[k] = np.broadcast_to(v, shape).ravel()
-        for k, v in self.frequencies.as_dict().items():
-            cols[f"{k}_star"] = np.broadcast_to(v, shape).ravel()
+        if self.frequencies is not None:
+            for k, v in self.frequencies.as_dict().items():
+                cols[f"{k}_star"] = np.broadcast_to(v, shape).ravel()
         for k, v in self.sonine.items():
             cols[k] = np.broadcast_to(v, shape).ravel()
+        if self.condition is not None:
+            cols["condition"] = np.broadcast_to(self.condition, shape).ravel()
         cols["flags"] = np.broadcast_to(self.flags, shape).ravel()
         return cols
 
@@ -213,11 +230,11 @@ def diffusion_coefficients(
     mixture: Mixture,
     order: int = 2,
     *,
+    reference: str = "maxwellian",
     hcs: HomogeneousCoolingState | None = None,
     frequencies: CollisionFrequencies | None = None,
 ) -> DiffusionCoefficients:
-    """D*, D_p*, D'* and Lambda in the first (``order=1``) or second (``order=2``) Sonine
-    approximation.
+    """D*, D_p*, D'* and Lambda in the N-th Sonine approximation: the one entry point.
 
     Parameters
     ----------
@@ -225,10 +242,20 @@ def diffusion_coefficients(
         Any (broadcast) :class:`~granmix.mixture.Mixture`; x_1 = 0 and x_1 = 1 are allowed and
         give the tracer limits exactly.
     order
-        1 or 2.
+        N >= 1. With the Maxwellian reference, N = 1 and 2 are the paper's closed forms
+        (eqs. 3.25-3.27 and a28-a31, corrected: docs/errata.md), fully vectorized; N >= 3 is
+        the order-N Galerkin solution with exactly integrated collision brackets
+        (:func:`granmix.theory.sonine_n.sonine_solution`, point by point), which equals the
+        closed forms at N = 1, 2 to round-off.
+    reference
+        ``"maxwellian"`` (the paper's f_{i,M}, eq. 3.14) or ``"hcs_cumulants"`` (the HCS
+        distributions with their fourth cumulants; every order from the order-N solution,
+        N = 1 being the modified first Sonine approximation), docs/theory.md.
     hcs, frequencies
-        Optional precomputed HCS and collision frequencies of the same mixture (to evaluate
-        both orders without solving the HCS twice).
+        Optional precomputed Maxwellian HCS and collision frequencies of the same mixture
+        (to evaluate several orders without solving the HCS twice); used where the method
+        needs them (the order-N solution takes ``hcs`` as its result's HCS and needs no
+        frequencies). Only with the Maxwellian reference.
 
     Points outside the domain of the theory are NaN, flagged in ``flags`` and reported by a
     RuntimeWarning (:data:`FLAG_MEANINGS`).
@@ -239,11 +266,24 @@ def diffusion_coefficients(
     >>> m = Mixture.create(dimension=3, mole_fraction=0.0, mass_ratio=1.0, alpha=1.0)
     >>> round(float(diffusion_coefficients(m, order=1).D_star), 12)  # eq. (3.31): 3/(1+alpha)^2
     0.75
+    >>> round(float(diffusion_coefficients(m, order=4).D_star), 6)  # order N: Galerkin solution
+    0.764175
     """
-    if order not in (1, 2):
-        raise ValueError(f"order must be 1 or 2 for the closed forms, got {order!r}")
+    from .sonine_n import REFERENCES
+
+    if isinstance(order, bool) or not isinstance(order, (int, np.integer)) or order < 1:
+        raise ValueError(f"order must be an integer >= 1, got {order!r}")
+    if reference not in REFERENCES:
+        raise ValueError(f"reference must be one of {', '.join(map(repr, REFERENCES))}, "
+                         f"got {reference!r}")
     if not isinstance(mixture, Mixture):
         raise TypeError(f"mixture must be a granmix.Mixture, got {type(mixture).__name__}")
+    if reference != "maxwellian" and (hcs is not None or frequencies is not None):
+        raise ValueError("hcs and frequencies are the Maxwellian HCS and frequencies; they do "
+                         f"not apply to reference={reference!r}")
+    if order > 2 or reference != "maxwellian":
+        return _order_n(mixture, int(order), reference, hcs)
+    order = int(order)
     if hcs is None and frequencies is None and mixture.size > CHUNK:
         return _chunked(mixture, order)
     if hcs is None:
@@ -297,6 +337,27 @@ def diffusion_coefficients(
         frequencies=frequencies,
         flags=flags,
     )
+
+
+def _order_n(mixture: Mixture, order: int, reference: str,
+             hcs: HomogeneousCoolingState | None = None) -> DiffusionCoefficients:
+    """The order-N Galerkin solution as a :class:`DiffusionCoefficients`."""
+    from .sonine_n import sonine_solution
+
+    r = sonine_solution(mixture, order, reference=reference)
+    if hcs is not None:
+        pass
+    elif reference == "maxwellian":
+        hcs = homogeneous_cooling_state(mixture)
+    else:
+        from ..modified_sonine.cumulants import hcs_with_cumulants
+
+        hcs = hcs_with_cumulants(mixture)
+    return DiffusionCoefficients(
+        mixture=mixture, order=order, D_star=r.D_star, D_p_star=r.D_p_star,
+        D_prime_star=r.D_prime_star, thermal_diffusion_factor=r.thermal_diffusion_factor,
+        sonine={}, hcs=hcs, frequencies=None, flags=r.flags, reference=reference,
+        condition=r.condition, amplitudes=r.amplitudes)
 
 
 #: below this x_2 the second-Sonine D_p*, D'* (proportional to x_2) are taken from the mixture

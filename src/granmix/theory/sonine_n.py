@@ -311,6 +311,36 @@ def _solve_point(M, y, scale, x1):
     return (out / scale).reshape(3, n_f), max(cond_a, cond_bc), stable_a, stable_bc, singular
 
 
+#: below this x_2 the amplitudes are taken from the mixture with the species exchanged (as the
+#: closed forms do, :func:`granmix.theory.diffusion._refine_near_pure_species_1`)
+_NEAR_PURE = 1e-6
+
+
+def _from_the_exchanged_mixture(sub: Mixture, order, reference, amps, cond, flags, where):
+    """In place: the amplitudes of the points with 0 < x_2 < 1e-6 from the exchanged mixture.
+
+    Near x_1 = 1 the direct solve gives D_p*, D'* = O(x_2) with an absolute error ~ eps, a
+    relative error ~ eps/x_2 (0.7 % at x_2 = 1e-14); in the exchanged mixture they are O(x_1')
+    and free of that cancellation. Under 1 <-> 2 the layout [w, x_1 a_1k, x_2 a_2k] maps as:
+    the A-family (grad x_1 = -grad x_2) keeps w and swaps the species blocks with a sign; the
+    B- and C-families change the sign of w and swap the species blocks
+    (``tests/theory/test_sonine_n.py`` checks the map at an interior point).
+    """
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        r = sonine_solution(sub.swapped(), order, reference=reference)
+    a = np.asarray(r.amplitudes).reshape(-1, 3, 2 * order - 1)
+    k = order - 1
+    mapped = np.empty_like(a)
+    for fam, (sign_w, sign_blocks) in enumerate([(1, -1), (-1, 1), (-1, 1)]):
+        mapped[:, fam, 0] = sign_w * a[:, fam, 0]
+        mapped[:, fam, 1:1 + k] = sign_blocks * a[:, fam, 1 + k:]
+        mapped[:, fam, 1 + k:] = sign_blocks * a[:, fam, 1:1 + k]
+    amps[where] = mapped
+    cond[where] = np.reshape(r.condition, -1)
+    flags[where] = np.reshape(r.flags, -1)  # the exchanged system's own flags
+
+
 #: offsets from x_1 = 0 (1) of the two evaluations that extrapolate Lambda to the end point
 _END_OFFSET = 1e-4
 
@@ -381,6 +411,9 @@ def sonine_solution(mixture: Mixture, order: int, *, reference: str = "maxwellia
         amps[p] = scaled @ sys_.transform.T
         flags[p] = ((0 if st_bc else FLAG_UNSTABLE) | (0 if st_a else FLAG_UNSTABLE_DIFFUSION)
                     | (FLAG_SINGULAR if (sing or cond[p] > MAX_CONDITION) else 0))
+    near = np.nonzero((flat.x_2 > 0) & (flat.x_2 < _NEAR_PURE))[0]
+    if near.size:
+        _from_the_exchanged_mixture(flat[near], order, reference, amps, cond, flags, near)
     D, Dp, Dq = (-amps[:, f, 0] for f in range(3))
     negative = np.isfinite(D) & ~(D > 0)
     flags |= np.where(negative, FLAG_NEGATIVE_D, 0)
