@@ -14,6 +14,7 @@ import click
 import numpy as np
 
 from . import __version__
+from .io import to_jsonable
 from .mixture import Mixture, ParameterError, check_range
 
 __all__ = ["parse_values", "mixture_options", "mixture_from_options",
@@ -128,15 +129,6 @@ def reference_keyword(value: str) -> str:
 
 
 # ---------------------------------------------------------------------------- output formats
-def _jsonable(v):
-    if isinstance(v, (str, np.str_)):
-        return str(v)
-    if isinstance(v, (np.integer, int)):
-        return int(v)
-    f = float(v)
-    return None if math.isnan(f) or math.isinf(f) else f
-
-
 def _csv_cell(v) -> str:
     if isinstance(v, (str, np.str_)):
         return str(v)
@@ -150,7 +142,7 @@ def write_rows(rows: list[dict], fmt: str, stream, title: str = "") -> None:
     """Write rows (dicts with the same keys) as a rich table, JSON or CSV."""
     if fmt == "json":
         json.dump({"granmix_version": __version__,
-                   "rows": [{k: _jsonable(v) for k, v in r.items()} for r in rows]},
+                   "rows": to_jsonable(rows)},
                   stream, indent=2)
         stream.write("\n")
     elif fmt == "csv":

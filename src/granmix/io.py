@@ -10,7 +10,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["atomic_write_text", "atomic_write_json", "atomic_write_npz"]
+__all__ = ["atomic_write_text", "atomic_write_json", "atomic_write_npz", "to_jsonable"]
 
 
 def _atomic(path: str | os.PathLike, write) -> Path:
@@ -39,7 +39,7 @@ def atomic_write_text(path: str | os.PathLike, text: str) -> Path:
 
 def atomic_write_json(path: str | os.PathLike, data: Any) -> Path:
     """Atomically write ``data`` as indented JSON (NaN written as null)."""
-    return atomic_write_text(path, json.dumps(_clean(data), indent=2) + "\n")
+    return atomic_write_text(path, json.dumps(to_jsonable(data), indent=2) + "\n")
 
 
 def atomic_write_npz(path: str | os.PathLike, **arrays: np.ndarray) -> Path:
@@ -47,14 +47,26 @@ def atomic_write_npz(path: str | os.PathLike, **arrays: np.ndarray) -> Path:
     return _atomic(path, lambda fh: np.savez(fh, **arrays))
 
 
-def _clean(obj: Any) -> Any:
+def to_jsonable(obj: Any) -> Any:
+    """``obj`` in plain JSON types: the one NaN -> null cleaning of every JSON granmix writes.
+
+    dicts (keys as strings), lists and tuples, numpy arrays and scalars, objects with an
+    ``as_dict()`` method (estimates, run configurations); NaN and +-inf become None (JSON
+    null), so the output is strict JSON.
+    """
+    if hasattr(obj, "as_dict") and callable(obj.as_dict):
+        return to_jsonable(obj.as_dict())
     if isinstance(obj, dict):
-        return {str(k): _clean(v) for k, v in obj.items()}
+        return {str(k): to_jsonable(v) for k, v in obj.items()}
     if isinstance(obj, (list, tuple)):
-        return [_clean(v) for v in obj]
+        return [to_jsonable(v) for v in obj]
     if isinstance(obj, np.ndarray):
-        return _clean(obj.tolist())
-    if isinstance(obj, (np.integer,)):
+        return to_jsonable(obj.tolist())
+    if isinstance(obj, (bool, np.bool_)):
+        return bool(obj)
+    if isinstance(obj, np.str_):
+        return str(obj)
+    if isinstance(obj, np.integer):
         return int(obj)
     if isinstance(obj, (float, np.floating)):
         f = float(obj)

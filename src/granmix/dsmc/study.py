@@ -110,20 +110,6 @@ def plan_measurement(command: str, mixture: Mixture, **options) -> Plan:
     return plan_run(mixture, spec["scheme"], spec["species"], **options)
 
 
-def _to_jsonable(x):
-    if isinstance(x, measure.Estimate):
-        return x.as_dict()
-    if isinstance(x, RunConfig):
-        return x.as_dict()
-    if isinstance(x, dict):
-        return {k: _to_jsonable(v) for k, v in x.items()}
-    if isinstance(x, (list, tuple)):
-        return [_to_jsonable(v) for v in x]
-    if isinstance(x, np.generic):
-        return x.item()
-    return x
-
-
 def _save_replica(path: Path, res: ReplicaResult) -> None:
     meta = {"config": res.config, "replica": res.replica, "species_counts": res.species_counts,
             "collisions": res.collisions, "candidates": res.candidates,
@@ -235,9 +221,8 @@ def run_measurement(command: str, plan: Plan, *, replicas: int = 2, out: str | P
     out = Path(out)
     (out / "checkpoints").mkdir(parents=True, exist_ok=True)
     (out / "replicas").mkdir(parents=True, exist_ok=True)
-    atomic_write_json(out / "plan.json", _to_jsonable(
-        {"pilot_key": pilot_key_value, "command": command, **plan.as_dict(),
-         "config": config}))
+    atomic_write_json(out / "plan.json", {
+        "pilot_key": pilot_key_value, "command": command, **plan.as_dict(), "config": config})
     fp = config.fingerprint()
     done: dict[int, ReplicaResult] = {}
     for k in range(replicas):
@@ -273,6 +258,6 @@ def run_measurement(command: str, plan: Plan, *, replicas: int = 2, out: str | P
     if write_series:
         series = measure.time_series(results, COMMANDS[command]["species"] or (0, 1))
         atomic_write_npz(out / "series.npz", **series)
-    atomic_write_json(out / "result.json", _to_jsonable(summary))
+    atomic_write_json(out / "result.json", summary)
     return summary
 
