@@ -195,10 +195,10 @@ def _random_rows(P, reads, key):
     t = np.uint64(0)
     for _ in range(reads // K.BATCH):
         for q in range(K.BATCH):
-            a = int(K._uniform(key, t) * n)
+            a = int(K.uniform(key, t) * n)
             t += np.uint64(1)
             idx[q] = a
-            K._prefetch(P, a)
+            K.prefetch(P, a)
         for q in range(K.BATCH):
             acc += P[idx[q], 0]
     return acc

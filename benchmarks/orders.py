@@ -20,10 +20,10 @@ import warnings
 import numpy as np
 
 from granmix import Mixture, diffusion_coefficients
-from granmix.modified_sonine import hcs_with_cumulants
 from granmix.quadrature.brackets import pair_geometry
 from granmix.quadrature.laguerre import pair_brackets, pair_brackets_reference
 from granmix.theory.hcs import temperature_ratio
+from granmix.theory.hcs_cumulants import hcs_with_cumulants
 from granmix.theory.sonine_n import sonine_solution
 
 

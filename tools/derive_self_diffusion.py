@@ -12,14 +12,14 @@ c = pi^{d/2-1}/Gamma(d/2) cancels. Run:  python tools/derive_self_diffusion.py
 
 import sympy as sp
 
-from granmix.theory.collision import _A_B_E_F, _Species
+from granmix.theory.collision import auxiliary_polynomials, SpeciesView
 
 a, d = sp.symbols("alpha d", positive=True)
 half = sp.Rational(1, 2)
 # species view at x_1 = 0 (tracer 1 in gas 2), equal masses and sizes: theta = 2, mu = 1/2
-s = _Species(d=d, x_i=0, x_j=1, mu_ij=half, mu_ji=half, theta_i=2, theta_j=2, gamma_i=1,
+s = SpeciesView(d=d, x_i=0, x_j=1, mu_ij=half, mu_ji=half, theta_i=2, theta_j=2, gamma_i=1,
              gamma_ij=1, s_i=1, alpha_ii=a, alpha_ij=a)
-A, B, E, F = (sp.simplify(v) for v in _A_B_E_F(s))
+A, B, E, F = (sp.simplify(v) for v in auxiliary_polynomials(s))
 t1 = t2 = sp.Integer(2)
 ts = t1 + t2
 one_a = 1 + a

@@ -19,8 +19,8 @@ from pathlib import Path
 
 from granmix.dsmc.policy import Pilot, Plan
 from granmix.dsmc.run import RunConfig
-from granmix.dsmc.study import _load_replica, summarize
-from granmix.figures.dsmc_points import DSMCRequest, _record
+from granmix.dsmc.study import load_replica, summarize
+from granmix.figures.dsmc_points import DSMCRequest, point_record
 from granmix.io import atomic_write_json
 from granmix.mixture import Mixture
 
@@ -37,11 +37,11 @@ def rederive(point: Path, run_dir: Path) -> dict | None:
     fp = config.fingerprint()
     replicas = []
     for k in range(old["replicas"]):
-        res = _load_replica(run_dir / "replicas" / f"replica_{k:04d}_{fp}.npz", config)
+        res = load_replica(run_dir / "replicas" / f"replica_{k:04d}_{fp}.npz", config)
         if res is None:
             return None
         replicas.append(res)
-    record = _record(req, summarize(req.command, plan, replicas), old["wall_s"])
+    record = point_record(req, summarize(req.command, plan, replicas), old["wall_s"])
     record["written"] = old.get("written", record["written"])
     return record
 

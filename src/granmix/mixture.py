@@ -21,7 +21,8 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["Mixture", "ParameterError", "check_range", "check_dimension"]
+__all__ = ["Mixture", "ParameterError", "check_range", "check_dimension",
+           "collision_frequency_nu_0", "partial_temperatures"]
 
 
 class ParameterError(ValueError):
@@ -263,3 +264,32 @@ def _freeze(arr: np.ndarray) -> np.ndarray:
     arr = np.array(arr, copy=True)
     arr.setflags(write=False)
     return arr
+
+
+def collision_frequency_nu_0(dimension, number_density, temperature, mass_1, mass_2, sigma_12):
+    r"""nu_0 of eq. (3.24), the collision frequency every reduced quantity is divided by:
+
+    .. math:: \nu_0 = \sqrt{\pi}\, n\, \sigma_{12}^{d-1}\sqrt{2T\,\frac{m_1+m_2}{m_1 m_2}} .
+
+    The one definition in granmix (theory, quadrature brackets, DSMC time and length scales);
+    broadcasts over array arguments. In the reduced units of the theory (n = T = sigma_12 = 1,
+    m_1 = mu_12, m_2 = mu_21) it is sqrt(2 pi/(mu_12 mu_21)).
+    """
+    d = np.asarray(dimension, dtype=float)
+    return (np.sqrt(np.pi) * number_density * sigma_12 ** (d - 1)
+            * np.sqrt(2.0 * temperature * (mass_1 + mass_2) / (mass_1 * mass_2)))
+
+
+def partial_temperatures(mole_fraction, temperature_ratio):
+    r"""gamma_1 = T_1/T and gamma_2 = T_2/T from gamma = T_1/T_2, eq. (b14).
+
+    T = x_1 T_1 + x_2 T_2 defines the mixture temperature; the one definition in granmix
+    (theory, both HCS references, quadrature brackets). Complex-safe (complex-step
+    derivatives).
+
+    .. math:: \gamma_1 = \frac{\gamma}{1+x_1(\gamma-1)},\quad \gamma_2 = \frac{1}{1+x_1(\gamma-1)}
+    """
+    x1 = mole_fraction
+    g = temperature_ratio
+    denom = 1.0 + x1 * (g - 1.0)
+    return g / denom, 1.0 / denom

@@ -15,7 +15,7 @@ import pytest
 from granmix.dsmc.reference import (
     cooling_rate_one_component,
     self_diffusion_first_sonine,
-    sonine_a2_one_component,
+    van_noije_ernst_a2,
 )
 from granmix.mixture import Mixture
 
@@ -73,7 +73,7 @@ def test_cumulant_a2_matches_sonine_estimate(d, alpha):
     a2, err = _a2(h)
     assert err < 2e-3
     accuracy = 1.2e-2 if d == 2 else 6e-3
-    assert abs(a2 - sonine_a2_one_component(d, alpha)) < accuracy + Z * err
+    assert abs(a2 - van_noije_ernst_a2(d, alpha)) < accuracy + Z * err
     # sign: a_2 > 0 below alpha = 1/sqrt(2), < 0 above
     assert np.sign(a2) == np.sign(1 / np.sqrt(2) - alpha)
 

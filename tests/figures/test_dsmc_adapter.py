@@ -88,7 +88,7 @@ def test_hcs_cumulants_against_dsmc(tmp_path):
     alpha = 0.5: DSMC gamma = 2.3805(25), a_2,1 = 0.0996(13), a_2,2 = 0.0405(2); theory
     2.3787, 0.1115, 0.0452 (Maxwellian gamma 2.4106)."""
     from granmix import Mixture
-    from granmix.modified_sonine import hcs_with_cumulants
+    from granmix.theory.hcs_cumulants import hcs_with_cumulants
 
     m = Mixture.create(3, 0.2, 4.0, 1.0, alpha=0.5)
     r = dp.measure_hcs_cumulants(m, particles=100_000, replicas=2, cache_dir=tmp_path)

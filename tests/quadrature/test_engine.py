@@ -118,8 +118,8 @@ def test_laguerre_bracket_rule_is_exact_at_the_chosen_degree(d, monkeypatch):
 @pytest.mark.parametrize("d", [2, 3, 4])
 def test_paired_nodes_integrate_like_the_full_rule(d):
     """The reduced node set (joint parity, tight sizes) is exact for the theory's integrands."""
-    from granmix.modified_sonine.tables import TEMPLATES
     from granmix.quadrature.engine import paired_collision_nodes
+    from granmix.quadrature.pair_tables import TEMPLATES
 
     for tpl in TEMPLATES:
         psi = tpl.integrand()

@@ -14,9 +14,10 @@ import pytest
 from scipy.special import gamma as Gamma
 
 from granmix import Mixture
-from granmix.modified_sonine import hcs_with_cumulants, modified_first_sonine
+from granmix.modified_sonine import modified_first_sonine
 from granmix.quadrature.laguerre import laguerre_values, radial_rule, sonine_s2
 from granmix.theory import sonine_n
+from granmix.theory.hcs_cumulants import hcs_with_cumulants
 from granmix.theory.sonine_n import sonine_solution
 
 from ..conftest import assert_close_report

@@ -1,5 +1,9 @@
 r"""Compiled DSMC kernels (the only module of granmix that imports numba).
 
+An internal module: the plain Python API around it is :mod:`granmix.dsmc.run`. Only
+``benchmarks/dsmc.py`` imports it from outside the package, because it measures these kernels
+(and their memory floor, with :func:`uniform` and :func:`prefetch`).
+
 Storage layout
 --------------
 All particles live in one C-contiguous ``float64`` array ``P`` of shape ``(N, 8)``: one
@@ -190,6 +194,11 @@ else:
             return context.get_dummy_value()
 
         return sig, codegen
+
+#: the counter-based generator and the prefetch hint under public names, for the memory-floor
+#: measurement of ``benchmarks/dsmc.py`` (the kernels call the private names)
+uniform = _uniform
+prefetch = _prefetch
 
 
 @njit(cache=True, inline="always")

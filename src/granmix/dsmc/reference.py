@@ -4,8 +4,10 @@ The general values (temperature ratio, cooling rate, first and second Sonine D*)
 theory package, :func:`granmix.theory.hcs.homogeneous_cooling_state` and
 :func:`granmix.theory.diffusion.diffusion_coefficients`; :func:`theory_values` returns
 ``None`` for the parts that are not installed. For a one-component gas the DSMC tests also use
-zeta* with the measured a_2 and D*[1] of eq. (3.31) (both from the theory package) and the
-van Noije-Ernst first Sonine estimate of a_2, which the theory package does not have.
+zeta* with the measured a_2, D*[1] of eq. (3.31) and the van Noije-Ernst first Sonine
+estimate of a_2 (:func:`granmix.theory.hcs_cumulants.van_noije_ernst_a2`; known accuracy
+against DSMC: a few 10^-3 in absolute value for alpha >= 0.5, since it neglects a_3 and the
+nonlinear terms in a_2), all from the theory package.
 """
 
 from __future__ import annotations
@@ -16,23 +18,11 @@ import warnings
 import numpy as np
 
 from ..mixture import Mixture
+from ..theory.hcs_cumulants import van_noije_ernst_a2
 from ..theory.sonine import FLAG_NEGATIVE_D, FLAG_SINGULAR, FLAG_UNSTABLE, FLAG_UNSTABLE_DIFFUSION
 
-__all__ = ["sonine_a2_one_component", "cooling_rate_one_component",
+__all__ = ["van_noije_ernst_a2", "cooling_rate_one_component",
            "self_diffusion_first_sonine", "theory_values"]
-
-
-def sonine_a2_one_component(dimension, alpha):
-    r"""First Sonine estimate of the HCS cumulant a_2 (van Noije & Ernst 1998).
-
-    .. math:: a_2 = \frac{16(1-\alpha)(1-2\alpha^2)}{9+24d-\alpha(41-8d)+30\alpha^2(1-\alpha)}
-
-    Known accuracy against DSMC: a few 10^-3 in absolute value for alpha >= 0.5 (the
-    estimate neglects a_3 and the nonlinear terms in a_2).
-    """
-    d = np.asarray(dimension, dtype=float)
-    a = np.asarray(alpha, dtype=float)
-    return 16 * (1 - a) * (1 - 2 * a**2) / (9 + 24 * d - a * (41 - 8 * d) + 30 * a**2 * (1 - a))
 
 
 def cooling_rate_one_component(dimension, alpha, a2=0.0):

@@ -58,7 +58,7 @@ import numpy as np
 from scipy.special import gammaln
 
 from ..io import atomic_write_npz
-from ..mixture import Mixture, ParameterError
+from ..mixture import Mixture, ParameterError, collision_frequency_nu_0
 from . import _kernels as K
 
 __all__ = ["RunConfig", "ReplicaResult", "run_replica", "nominal_collision_frequency",
@@ -208,7 +208,7 @@ def nominal_collision_frequency(mixture: Mixture, scheme: str = "mixture") -> np
     masses = (m1, m2)
     sig = _sigmas(mixture)
     x = (0.0, 1.0) if scheme == "tracer" else (float(mixture.x_1), float(mixture.x_2))
-    nu0 = math.sqrt(math.pi) * math.sqrt(2.0 * (m1 + m2) / (m1 * m2))  # n = sigma_12 = T = 1
+    nu0 = float(collision_frequency_nu_0(d, 1.0, 1.0, m1, m2, 1.0))  # n = sigma_12 = T = 1
     ratio = math.exp(gammaln((d + 1) / 2) - gammaln(d / 2))
     out = np.zeros(2)
     for i in range(2):
@@ -340,10 +340,12 @@ def build_system(config: RunConfig, rng: np.random.Generator) -> _System:
         temp_species = (1,)
     cls = list(zip(*classes))
     n_temp = int(sum(off[i + 1] - off[i] for i in temp_species))
-    mu_sum = (masses[0] + masses[1]) / (masses[0] * masses[1])
-    # nu_0 = sqrt(pi) n sigma_12^{d-1} sqrt(2 T (m1+m2)/(m1 m2)), T = kin/(d N_T)   (eq. 3.24)
-    s_coeff = math.sqrt(math.pi) * math.sqrt(2.0 * mu_sum / (d * n_temp))
-    rho_factor = math.sqrt(math.pi) * np.sqrt(masses * mu_sum)
+    # nu_0 of eq. (3.24) at T = kin/(d N_T): nu_0 = s_coeff sqrt(kin); rho = (nu_0/v_th,i) r
+    # with v_th,i = sqrt(2T/m_i) at T = 1 (n = sigma_12 = 1)
+    s_coeff = float(collision_frequency_nu_0(d, 1.0, 1.0 / (d * n_temp), masses[0], masses[1],
+                                             1.0))
+    rho_factor = (collision_frequency_nu_0(d, 1.0, 1.0, masses[0], masses[1], 1.0)
+                  / np.sqrt(2.0 / np.asarray(masses)))
     sysm = _System(
         d=d, off=off, masses=masses, P=P, C0=C0,
         cls_i=np.array(cls[0], dtype=np.int64), cls_j=np.array(cls[1], dtype=np.int64),

@@ -34,13 +34,13 @@ from .policy import PILOT_PARTICLES, POLICY_VERSION, Pilot, Plan, plan_run
 from .reference import (
     cooling_rate_one_component,
     self_diffusion_first_sonine,
-    sonine_a2_one_component,
     theory_values,
+    van_noije_ernst_a2,
 )
 from .run import ReplicaResult, RunConfig
 
 __all__ = ["COMMANDS", "ESTIMATORS", "command_mixture", "plan_measurement", "run_measurement",
-           "summarize", "pilot_key", "read_pilot"]
+           "summarize", "pilot_key", "read_pilot", "load_replica"]
 
 COMMANDS = {
     "hcs": {"scheme": "mixture", "species": None, "default_x": 0.5},
@@ -117,7 +117,9 @@ def _save_replica(path: Path, res: ReplicaResult) -> None:
     atomic_write_npz(path, meta=np.array(json.dumps(meta)), **res.to_arrays())
 
 
-def _load_replica(path: Path, config: RunConfig) -> ReplicaResult | None:
+def load_replica(path: Path, config: RunConfig) -> ReplicaResult | None:
+    """A finished replica written by :func:`run_measurement`, or None if the file is missing,
+    unreadable or belongs to another configuration (fingerprint)."""
     try:
         with np.load(path, allow_pickle=False) as z:
             meta = json.loads(str(z["meta"]))
@@ -152,7 +154,7 @@ def summarize(command: str, plan: Plan, results: list[ReplicaResult]) -> dict:
     h = est["hcs"]
     if equal and config.scheme == "mixture":
         a = float(mix.alpha_11)
-        theory["a2_sonine"] = float(sonine_a2_one_component(d, a))
+        theory["a2_sonine"] = float(van_noije_ernst_a2(d, a))
         theory["zeta_star_maxwellian"] = float(cooling_rate_one_component(d, a))
         a2 = h["a2_2"].value if mix.x_1 in (0, 1) else 0.5 * (h["a2_1"].value + h["a2_2"].value)
         theory["zeta_star_with_measured_a2"] = float(cooling_rate_one_component(d, a, a2))
@@ -229,7 +231,7 @@ def run_measurement(command: str, plan: Plan, *, replicas: int = 2, out: str | P
         rp = out / "replicas" / f"replica_{k:04d}_{fp}.npz"
         cp = out / "checkpoints" / f"replica_{k:04d}_{fp}.npz"
         if resume and rp.exists():
-            res = _load_replica(rp, config)
+            res = load_replica(rp, config)
             if res is not None:
                 done[k] = res
         elif not resume:

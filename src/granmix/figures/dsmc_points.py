@@ -37,7 +37,7 @@ from ..io import atomic_write_json
 
 __all__ = ["DSMCRequest", "DSMCPoint", "SCALES", "scale_for", "measure_diffusion",
            "measure_hcs_cumulants", "describe_run", "CACHE_VERSION", "SHIPPED_DIR",
-           "use_shipped", "read_shipped", "read_cached", "ratio_series"]
+           "use_shipped", "read_shipped", "read_cached", "ratio_series", "point_record"]
 
 #: bump when the meaning of a cached number or of a scale changes
 CACHE_VERSION = 2
@@ -181,8 +181,9 @@ def read_shipped(req: DSMCRequest) -> DSMCPoint | None:
     return _read_point(SHIPPED_DIR / f"{req.key()}.json", req, "shipped")
 
 
-def _record(req: DSMCRequest, summary: dict, wall: float) -> dict:
-    """The stored form of a measured point: value, verdict, run length, provenance."""
+def point_record(req: DSMCRequest, summary: dict, wall: float) -> dict:
+    """The stored form of a measured point: value, verdict, run length, provenance (also
+    used by ``tools/rederive_dsmc_records.py`` to rewrite shipped points from their runs)."""
     D = summary["result"]["D_star"]
     rl = summary["run_length"]
     return {
@@ -238,7 +239,7 @@ def measure_diffusion(req: DSMCRequest, cache_dir: Path | None = None) -> DSMCPo
                 summary = _simulate(req, Path(tmp))
         else:
             summary = _simulate(req, Path(cache_dir) / "dsmc" / "runs" / req.key())
-        record = _record(req, summary, time.perf_counter() - t0)
+        record = point_record(req, summary, time.perf_counter() - t0)
         if cache_dir is not None:
             atomic_write_json(_cache_file(cache_dir, req), record)
         hit = DSMCPoint(record["value"], record["error"], record["request"],
@@ -272,7 +273,7 @@ def measure_hcs_cumulants(mixture, particles: int, replicas: int = 2,
     """DSMC gamma = T_1/T_2, a_2,1, a_2,2 (value, error) of a scalar mixture's HCS, cached,
     with the run-length policy (``status`` says whether the run converged).
 
-    Used to check :func:`granmix.modified_sonine.hcs_with_cumulants` (issue 4, item 3).
+    Used to check :func:`granmix.theory.hcs_cumulants.hcs_with_cumulants` (issue 4, item 3).
     """
     from granmix.dsmc.policy import POLICY_VERSION
     from granmix.dsmc.study import plan_measurement, run_measurement

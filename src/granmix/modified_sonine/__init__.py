@@ -1,14 +1,15 @@
-"""Modified first Sonine approximation (paper Sec. 5, ref. GFM09) and the HCS fourth cumulants.
+"""Modified first Sonine approximation (paper Sec. 5, ref. GFM09): a test oracle.
 
-* :mod:`.tables` — exact polynomial tables of pair collision integrals (quadrature engine),
-* :mod:`.cumulants` — gamma, a_{2,1}, a_{2,2} of the HCS (Sonine theory, GD99),
-* :mod:`.coefficients` — D*, D_p*, D'* and Lambda in the modified first Sonine approximation.
+:func:`modified_first_sonine` is eqs. (3.25)-(3.27) with the collision frequency and the HCS of
+the reference distributions with fourth cumulants; it equals
+``diffusion_coefficients(mixture, order=1, reference="hcs_cumulants")`` (tested), which is the
+entry point to use. The HCS with cumulants is
+:func:`granmix.theory.hcs_cumulants.hcs_with_cumulants`, the exact pair tables are
+:mod:`granmix.quadrature.pair_tables`.
 
 Derivation and choices: docs/modified_sonine.md.
 """
 
 from .coefficients import ModifiedFirstSonine, modified_collision_frequency, modified_first_sonine
-from .cumulants import CumulantHCS, hcs_with_cumulants, van_noije_ernst_a2
 
-__all__ = ["ModifiedFirstSonine", "modified_first_sonine", "modified_collision_frequency",
-           "CumulantHCS", "hcs_with_cumulants", "van_noije_ernst_a2"]
+__all__ = ["ModifiedFirstSonine", "modified_first_sonine", "modified_collision_frequency"]

@@ -22,9 +22,9 @@ What changes (derivation in docs/modified_sonine.md):
             f_2^{(0)}] - \delta\gamma J_{12}[f_1^{(0)}, f_2^{(0)}\mathbf V]\bigr),
 
   linearized in a_{2,1}, a_{2,2} and computed exactly with the quadrature engine
-  (:mod:`granmix.modified_sonine.tables`).
+  (:mod:`granmix.quadrature.pair_tables`).
 * gamma, zeta* and their x_1-derivatives are those of the HCS with cumulants
-  (:func:`granmix.modified_sonine.cumulants.hcs_with_cumulants`).
+  (:func:`granmix.theory.hcs_cumulants.hcs_with_cumulants`).
 
 For a_{2,i} = 0 and the Maxwellian gamma the result is identically the standard first Sonine
 solution of :func:`granmix.diffusion_coefficients` (``order=1``) — tested.
@@ -37,9 +37,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..mixture import Mixture
+from ..quadrature.pair_tables import linearized_pair_moment, pair_table
+from ..theory.hcs import HomogeneousCoolingState
+from ..theory.hcs_cumulants import hcs_with_cumulants, mass_groups
 from ..theory.sonine import FLAG_NEGATIVE_D, FLAG_UNSTABLE
-from .cumulants import CumulantHCS, _flat, _group, _groups, _weighted, hcs_with_cumulants
-from .tables import pair_table
 
 __all__ = ["ModifiedFirstSonine", "modified_first_sonine", "modified_collision_frequency"]
 
@@ -48,8 +49,8 @@ def _nu_star(g, x1, g1, g2, a21, a22):
     """nu* of eq. (a11) with the cumulant-corrected trial and reference distributions."""
     d = g.d
     tab = pair_table(d, g.m1, g.m2)
-    b1, c1i, c1j = _weighted(tab, "dV.V1", g1, g2, g.m1, g.m2, g.alpha_12, d)
-    b2, c2i, c2j = _weighted(tab, "dV.V2", g1, g2, g.m1, g.m2, g.alpha_12, d)
+    b1, c1i, c1j = linearized_pair_moment(tab, "dV.V1", g1, g2, g.m1, g.m2, g.alpha_12, d)
+    b2, c2i, c2j = linearized_pair_moment(tab, "dV.V2", g1, g2, g.m1, g.m2, g.alpha_12, d)
     k_trial_1 = b1 + c1i * a21 + c1j * a22
     k_trial_2 = b2 + c2i * a21 + c2j * a22
     x2 = 1.0 - x1
@@ -57,7 +58,7 @@ def _nu_star(g, x1, g1, g2, a21, a22):
     return nu / g.nu_0
 
 
-def modified_collision_frequency(mixture: Mixture, hcs: CumulantHCS | None = None,
+def modified_collision_frequency(mixture: Mixture, hcs: HomogeneousCoolingState | None = None,
                                  *, include_cumulants: bool = True) -> np.ndarray:
     """nu* (eq. a11) with non-Gaussian HCS distributions; with ``include_cumulants=False`` the
     cumulants are set to zero (then, at the Maxwellian gamma, it equals eq. b1)."""
@@ -65,10 +66,9 @@ def modified_collision_frequency(mixture: Mixture, hcs: CumulantHCS | None = Non
         hcs = hcs_with_cumulants(mixture)
     shape = mixture.shape
     out = np.empty(int(np.prod(shape, dtype=int)))
-    g1f, g2f = _flat(hcs.gamma_1, shape), _flat(hcs.gamma_2, shape)
-    a1f, a2f = _flat(hcs.a2_1, shape), _flat(hcs.a2_2, shape)
-    for d, mu, idx in _groups(mixture):
-        g, x1 = _group(mixture, d, mu, idx)
+    g1f, g2f, a1f, a2f = (np.broadcast_to(v, shape).ravel()
+                          for v in (hcs.gamma_1, hcs.gamma_2, hcs.a2_1, hcs.a2_2))
+    for g, x1, idx in mass_groups(mixture):
         scale = 1.0 if include_cumulants else 0.0
         out[idx] = _nu_star(g, x1, g1f[idx], g2f[idx], scale * a1f[idx], scale * a2f[idx])
     return out.reshape(shape)
@@ -78,10 +78,10 @@ def modified_collision_frequency(mixture: Mixture, hcs: CumulantHCS | None = Non
 class ModifiedFirstSonine:
     """Modified first Sonine D*, D_p*, D'*, Lambda (arrays of the mixture shape).
 
-    ``hcs``: the :class:`~granmix.modified_sonine.cumulants.CumulantHCS` used; ``nu_star``: the
-    modified collision frequency; ``flags``: bit mask as in :data:`granmix.FLAG_MEANINGS`
-    (FLAG_UNSTABLE where nu* - zeta*/2 <= 0 or nu* - zeta* <= 0, FLAG_NEGATIVE_D where D* <= 0);
-    flagged points are NaN.
+    ``hcs``: the :class:`~granmix.theory.hcs.HomogeneousCoolingState` with cumulants used;
+    ``nu_star``: the modified collision frequency; ``flags``: bit mask as in
+    :data:`granmix.FLAG_MEANINGS` (FLAG_UNSTABLE where nu* - zeta*/2 <= 0 or
+    nu* - zeta* <= 0, FLAG_NEGATIVE_D where D* <= 0); flagged points are NaN.
     """
 
     mixture: Mixture
@@ -90,7 +90,7 @@ class ModifiedFirstSonine:
     D_prime_star: np.ndarray
     thermal_diffusion_factor: np.ndarray
     nu_star: np.ndarray
-    hcs: CumulantHCS
+    hcs: HomogeneousCoolingState
     flags: np.ndarray
 
 

@@ -20,11 +20,10 @@ of one (scalar) parameter point and the temperature ratio gamma = T_1/T_2.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from math import pi, sqrt
 
 import numpy as np
 
-from ..mixture import Mixture
+from ..mixture import Mixture, collision_frequency_nu_0, partial_temperatures
 from .engine import collision_integral
 
 __all__ = ["PairGeometry", "pair_geometry", "nu_0", "reduced_frequencies_by_quadrature"]
@@ -48,8 +47,7 @@ def pair_geometry(mixture: Mixture, temperature_ratio: float) -> PairGeometry:
         raise ValueError("quadrature brackets take one parameter point (a scalar Mixture)")
     x1 = float(mixture.x_1)
     gam = float(temperature_ratio)
-    gamma_1 = gam / (1.0 + x1 * (gam - 1.0))
-    gamma_2 = 1.0 / (1.0 + x1 * (gam - 1.0))
+    gamma_1, gamma_2 = partial_temperatures(x1, gam)
     s1 = float(mixture.sigma_1_over_sigma_12)
     s2 = float(mixture.sigma_2_over_sigma_12)
     return PairGeometry(
@@ -70,7 +68,7 @@ def pair_geometry(mixture: Mixture, temperature_ratio: float) -> PairGeometry:
 def nu_0(geom: PairGeometry) -> float:
     """Eq. (3.24) in these units: sqrt(pi) n sigma_12^{d-1} sqrt(2T(m_1+m_2)/(m_1 m_2))."""
     m1, m2 = geom.mass
-    return sqrt(pi) * sqrt(2.0 * (m1 + m2) / (m1 * m2))
+    return float(collision_frequency_nu_0(geom.dimension, 1.0, 1.0, m1, m2, 1.0))
 
 
 def _dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:

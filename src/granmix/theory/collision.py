@@ -21,10 +21,12 @@ from dataclasses import dataclass, fields
 import numpy as np
 from scipy.special import gamma as _Gamma
 
-from ..mixture import Mixture
+from ..mixture import Mixture, partial_temperatures
 
 __all__ = [
     "MixtureArrays",
+    "SpeciesView",
+    "auxiliary_polynomials",
     "CollisionFrequencies",
     "partial_temperatures",
     "cooling_rates",
@@ -32,19 +34,8 @@ __all__ = [
 ]
 
 
-def partial_temperatures(mole_fraction, temperature_ratio):
-    r"""gamma_1 = T_1/T and gamma_2 = T_2/T from gamma = T_1/T_2, eq. (b14).
-
-    .. math:: \gamma_1 = \frac{\gamma}{1+x_1(\gamma-1)},\quad \gamma_2 = \frac{1}{1+x_1(\gamma-1)}
-    """
-    x1 = mole_fraction
-    g = temperature_ratio
-    denom = 1.0 + x1 * (g - 1.0)
-    return g / denom, 1.0 / denom
-
-
 @dataclass(frozen=True)
-class _Species:
+class SpeciesView:
     """One species' view of the mixture: (i, j) = (1, 2) or, swapped, (2, 1)."""
 
     d: np.ndarray
@@ -102,7 +93,7 @@ def _as_arrays(mixture) -> MixtureArrays:
     return mixture if isinstance(mixture, MixtureArrays) else MixtureArrays.of(mixture)
 
 
-def _views(mixture, temperature_ratio) -> tuple[_Species, _Species]:
+def _views(mixture, temperature_ratio) -> tuple[SpeciesView, SpeciesView]:
     p = _as_arrays(mixture)
     d = p.d
     x1 = p.x_1
@@ -111,8 +102,8 @@ def _views(mixture, temperature_ratio) -> tuple[_Species, _Species]:
     g1, g2 = partial_temperatures(x1, gam)
     th1 = 1.0 / (g1 * p.mu_21)
     th2 = 1.0 / (g2 * p.mu_12)
-    one = _Species(d, x1, x2, p.mu_12, p.mu_21, th1, th2, g1, gam, p.s_1, p.alpha_11, p.alpha_12)
-    two = _Species(d, x2, x1, p.mu_21, p.mu_12, th2, th1, g2, 1.0 / gam, p.s_2, p.alpha_22,
+    one = SpeciesView(d, x1, x2, p.mu_12, p.mu_21, th1, th2, g1, gam, p.s_1, p.alpha_11, p.alpha_12)
+    two = SpeciesView(d, x2, x1, p.mu_21, p.mu_12, th2, th1, g2, 1.0 / gam, p.s_2, p.alpha_22,
                    p.alpha_12)
     return one, two
 
@@ -122,7 +113,7 @@ def _c(d):
     return np.pi ** (d / 2 - 1) / _Gamma(d / 2)
 
 
-def _partial_cooling_rate(s: _Species):
+def _partial_cooling_rate(s: SpeciesView):
     r"""zeta_i^* of eq. (b13), **corrected**: the printed (b13) is reduced by
     n sigma_12^{d-1} sqrt(2T(m_1+m_2)/(m_1 m_2)), without the sqrt(pi) of nu_0 (3.24);
     here it is divided by sqrt(pi) so that every frequency uses the same nu_0 (for equal
@@ -149,7 +140,7 @@ def cooling_rates(mixture: Mixture, temperature_ratio):
     return _partial_cooling_rate(one), _partial_cooling_rate(two)
 
 
-def _A_B_E_F(s: _Species):
+def auxiliary_polynomials(s: SpeciesView):
     """The auxiliary polynomials A, B, E, F of eqs. (b8)-(b11) for species view ``s``."""
     d = s.d
     a = s.alpha_ij
@@ -229,7 +220,7 @@ class CollisionFrequencies:
         return {f.name: getattr(self, f.name) for f in fields(self)}
 
 
-def _species_frequencies(s: _Species):
+def _species_frequencies(s: SpeciesView):
     """tau_ii, tau_ij, Delta_ij, nu_ii, nu_ij of eqs. (b2)-(b6) for one species view."""
     d = s.d
     c = _c(d)
@@ -238,7 +229,7 @@ def _species_frequencies(s: _Species):
     one_a = 1 + s.alpha_ij
     tau_ii = c / d * s.x_j * one_a * np.sqrt(t2 / ts) / t1**1.5
     tau_ij_per_x_j = -c / d * one_a / s.gamma_ij * np.sqrt(t1 / ts) / t2**1.5
-    A, B, E, F = _A_B_E_F(s)
+    A, B, E, F = auxiliary_polynomials(s)
     Delta = (
         c * np.sqrt(2.0) / d * s.x_i * s.s_i ** (d - 1) * np.sqrt(s.mu_ji / s.gamma_i)
         * (1 - s.alpha_ii**2)

@@ -75,10 +75,9 @@ class DiffusionCoefficients:
         x_2 b_22*, x_1 c_12*, x_2 c_22* (keys as in :data:`granmix.theory.sonine.UNKNOWNS`);
         all zero for order 1. The paper's a_{i,2}* = (x_i a_{i,2}*)/x_i, see
         :meth:`sonine_coefficient`.
-    hcs : the HCS of the reference: :class:`~granmix.theory.hcs.HomogeneousCoolingState`
-        (gamma, zeta*, derivatives) for ``reference="maxwellian"``,
-        :class:`~granmix.modified_sonine.CumulantHCS` (also a_2,1, a_2,2) for
-        ``"hcs_cumulants"``.
+    hcs : the :class:`~granmix.theory.hcs.HomogeneousCoolingState` of the reference (gamma,
+        zeta*, derivatives; a_2,1, a_2,2 zero for ``reference="maxwellian"``, those of
+        :func:`~granmix.theory.hcs_cumulants.hcs_with_cumulants` for ``"hcs_cumulants"``).
     frequencies : :class:`~granmix.theory.collision.CollisionFrequencies` (nu*, tau*, ...) of
         the closed forms; None for the order-N solution.
     flags : int bit mask per point (0 = valid); meanings in :data:`FLAG_MEANINGS`. Flagged
@@ -342,17 +341,11 @@ def diffusion_coefficients(
 def _order_n(mixture: Mixture, order: int, reference: str,
              hcs: HomogeneousCoolingState | None = None) -> DiffusionCoefficients:
     """The order-N Galerkin solution as a :class:`DiffusionCoefficients`."""
-    from .sonine_n import sonine_solution
+    from .sonine_n import reference_hcs, sonine_solution
 
     r = sonine_solution(mixture, order, reference=reference)
-    if hcs is not None:
-        pass
-    elif reference == "maxwellian":
-        hcs = homogeneous_cooling_state(mixture)
-    else:
-        from ..modified_sonine.cumulants import hcs_with_cumulants
-
-        hcs = hcs_with_cumulants(mixture)
+    if hcs is None:
+        hcs = reference_hcs(mixture, reference)
     return DiffusionCoefficients(
         mixture=mixture, order=order, D_star=r.D_star, D_p_star=r.D_p_star,
         D_prime_star=r.D_prime_star, thermal_diffusion_factor=r.thermal_diffusion_factor,

@@ -24,8 +24,8 @@ from dataclasses import dataclass, fields
 
 import numpy as np
 
-from ..mixture import Mixture
-from .collision import MixtureArrays, _partial_cooling_rate, _views, partial_temperatures
+from ..mixture import Mixture, partial_temperatures
+from .collision import MixtureArrays, _partial_cooling_rate, _views
 from .roots import safeguarded_newton
 
 __all__ = ["HomogeneousCoolingState", "temperature_ratio", "homogeneous_cooling_state"]
@@ -102,7 +102,12 @@ def temperature_ratio(mixture: Mixture) -> np.ndarray:
 
 @dataclass(frozen=True)
 class HomogeneousCoolingState:
-    """HCS quantities (Maxwellian approximation), each with the mixture's broadcast shape.
+    """The HCS of a reference distribution: the one HCS type of granmix.
+
+    Every attribute has the mixture's broadcast shape. The Maxwellian reference
+    (:func:`homogeneous_cooling_state`, eqs. b12-b14) has zero fourth cumulants; the Sonine HCS
+    with fourth cumulants (:func:`granmix.theory.hcs_cumulants.hcs_with_cumulants`) fills
+    ``a2_1``, ``a2_2`` and their derivatives.
 
     Attributes
     ----------
@@ -113,6 +118,12 @@ class HomogeneousCoolingState:
     d_x1_gamma_1 : (d/dx_1)(x_1 gamma_1) at constant p, T (enters D* through eq. 3.25/a31).
     d_gamma_1_squared, d_gamma_2_squared : (d/dx_1) gamma_i^2 (eq. a31).
     d_zeta_star : (d zeta*/d x_1)_{p,T} (eqs. 3.25, a30).
+    a2_1, a2_2 : the fourth cumulants of the reference distributions (0 for the Maxwellian).
+    d_a2_1, d_a2_2 : their x_1-derivatives along the HCS branch (0 for the Maxwellian).
+    maxwellian_temperature_ratio : gamma of eq. (b12) (with a_2 = 0), for comparison; equal to
+        ``temperature_ratio`` for the Maxwellian reference (None: the same).
+
+    d_gamma_1, d_gamma_2 : d gamma_i/d x_1 (None: from the squares, d gamma_i^2/(2 gamma_i)).
     """
 
     temperature_ratio: np.ndarray
@@ -124,6 +135,29 @@ class HomogeneousCoolingState:
     d_gamma_1_squared: np.ndarray
     d_gamma_2_squared: np.ndarray
     d_zeta_star: np.ndarray
+    a2_1: np.ndarray | float = 0.0
+    a2_2: np.ndarray | float = 0.0
+    d_a2_1: np.ndarray | float = 0.0
+    d_a2_2: np.ndarray | float = 0.0
+    maxwellian_temperature_ratio: np.ndarray | None = None
+    d_gamma_1: np.ndarray | None = None
+    d_gamma_2: np.ndarray | None = None
+
+    def __post_init__(self):
+        shape = np.shape(self.temperature_ratio)
+        for name in ("a2_1", "a2_2", "d_a2_1", "d_a2_2"):
+            object.__setattr__(self, name, np.broadcast_to(
+                np.asarray(getattr(self, name), dtype=float), shape).copy())
+        if self.maxwellian_temperature_ratio is None:
+            object.__setattr__(self, "maxwellian_temperature_ratio",
+                               np.array(self.temperature_ratio, dtype=float, copy=True))
+        with np.errstate(divide="ignore", invalid="ignore"):
+            if self.d_gamma_1 is None:
+                object.__setattr__(self, "d_gamma_1",
+                                   self.d_gamma_1_squared / (2 * self.gamma_1))
+            if self.d_gamma_2 is None:
+                object.__setattr__(self, "d_gamma_2",
+                                   self.d_gamma_2_squared / (2 * self.gamma_2))
 
     def as_dict(self) -> dict[str, np.ndarray]:
         return {f.name: getattr(self, f.name) for f in fields(self)}

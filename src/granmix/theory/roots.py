@@ -1,7 +1,7 @@
 """Vectorized safeguarded Newton iteration for one scalar root per point.
 
 Used for the HCS temperature ratio (:mod:`granmix.theory.hcs`) and its cumulant-corrected
-variant (:mod:`granmix.modified_sonine.cumulants`). Each point keeps a bracket [lo, hi] with
+variant (:mod:`granmix.theory.hcs_cumulants`). Each point keeps a bracket [lo, hi] with
 f(lo) < 0 < f(hi), updated from the sign of f at every iterate; a Newton step that leaves the
 bracket is replaced by bisection (finite bracket) or by a bounded step towards the root (open
 bracket). A point is finished when its Newton step is below ``tol``; that step is taken as it is

@@ -31,7 +31,7 @@ sources (3.11)-(3.13), everything linearized in a_{2,1}, a_{2,2}. The norms N_l 
 matrix G_lk = int xi_l . f^(0) xi_k / n_i (N_l u_l -> sum_k G_lk u_k in the cooling terms and
 couplings), the constraint reads (m_i/d) sum_k G^(i)_{0k} u_{i,k} = +-w, and the sources get
 the a_2-terms of d f^(0)/dx_1, d f^(0)/dV (also through d a_{2,i}/dx_1); gamma, zeta* and the
-cumulants come from :func:`granmix.modified_sonine.hcs_with_cumulants`.
+cumulants come from :func:`granmix.theory.hcs_cumulants.hcs_with_cumulants`.
 """
 
 from __future__ import annotations
@@ -45,9 +45,10 @@ import numpy as np
 from ..mixture import Mixture
 from ..quadrature.brackets import nu_0, pair_geometry
 from ..quadrature.laguerre import pair_brackets, radial_rule, sonine_s2
-from .hcs import homogeneous_cooling_state
+from .hcs import HomogeneousCoolingState, homogeneous_cooling_state
+from .hcs_cumulants import hcs_with_cumulants
 
-__all__ = ["SonineOrderN", "sonine_solution", "MAX_CONDITION", "REFERENCES"]
+__all__ = ["SonineOrderN", "sonine_solution", "reference_hcs", "MAX_CONDITION", "REFERENCES"]
 
 #: systems whose (symmetrically normalized) condition number exceeds this are refused
 MAX_CONDITION = 1e10
@@ -96,24 +97,25 @@ class _State:
 
 
 def _states(flat: Mixture, reference: str) -> list[_State]:
-    """Per-point HCS of the chosen reference: eq. (b12)-(b13) (Maxwellian) or the Sonine HCS
-    with fourth cumulants (:func:`granmix.modified_sonine.hcs_with_cumulants`)."""
-    if reference == "maxwellian":
-        h = homogeneous_cooling_state(flat)
-        dg1 = h.d_gamma_1_squared / (2 * h.gamma_1)
-        dg2 = h.d_gamma_2_squared / (2 * h.gamma_2)
-        zero = np.zeros(flat.size)
-        a21 = a22 = da21 = da22 = zero
-    else:
-        from ..modified_sonine.cumulants import hcs_with_cumulants
-
-        h = hcs_with_cumulants(flat)
-        dg1, dg2 = h.d_gamma_1, h.d_gamma_2
-        a21, a22, da21, da22 = h.a2_1, h.a2_2, h.d_a2_1, h.d_a2_2
+    """Per-point HCS of the chosen reference: eq. (b12)-(b13) (Maxwellian, zero cumulants) or
+    the Sonine HCS with fourth cumulants (:func:`granmix.theory.hcs_cumulants.hcs_with_cumulants`),
+    both as the one :class:`~granmix.theory.hcs.HomogeneousCoolingState`."""
+    h = reference_hcs(flat, reference)
     cols = [np.reshape(np.asarray(v, dtype=float), -1) for v in
-            (h.temperature_ratio, h.zeta_star, h.d_zeta_star, dg1, dg2, a21, a22, da21, da22)]
+            (h.temperature_ratio, h.zeta_star, h.d_zeta_star, h.d_gamma_1, h.d_gamma_2,
+             h.a2_1, h.a2_2, h.d_a2_1, h.d_a2_2)]
     return [_State(c[0], c[1], c[2], (c[3], c[4]), (c[5], c[6]), (c[7], c[8]))
             for c in zip(*(v.tolist() for v in cols))]
+
+
+def reference_hcs(mixture: Mixture, reference: str = "maxwellian") -> HomogeneousCoolingState:
+    """The HCS of a reference of the Sonine expansion (:data:`REFERENCES`)."""
+    if reference == "maxwellian":
+        return homogeneous_cooling_state(mixture)
+    if reference == "hcs_cumulants":
+        return hcs_with_cumulants(mixture)
+    raise ValueError(f"reference must be one of {', '.join(map(repr, REFERENCES))}, "
+                     f"got {reference!r}")
 
 
 class _System(NamedTuple):
@@ -383,7 +385,7 @@ def sonine_solution(mixture: Mixture, order: int, *, reference: str = "maxwellia
       as in the paper; N = 1, 2 are eqs. (3.25)-(3.27) and (a28)-(a31).
     * ``"hcs_cumulants"``: the HCS distributions with their fourth cumulants,
       :math:`f_i^{(0)} = f_{i,M}[1 + a_{2,i}S_2(c_i^2)]`, with gamma, zeta*, a_{2,i} (and their
-      x_1-derivatives) from :func:`granmix.modified_sonine.hcs_with_cumulants`; the trial
+      x_1-derivatives) from :func:`granmix.theory.hcs_cumulants.hcs_with_cumulants`; the trial
       functions become f_i^(0) V L_k, and the collision operators (3.9)-(3.10), the Gram
       matrices and the sources (3.11)-(3.13) are linearized in a_{2,1}, a_{2,2}
       (docs/theory.md, "Non-Gaussian reference state"). N = 1 is the modified first Sonine

@@ -23,18 +23,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..mixture import Mixture, check_range
+from ..mixture import Mixture, check_range, collision_frequency_nu_0
 from .diffusion import DiffusionCoefficients, diffusion_coefficients
 
 __all__ = ["collision_frequency_nu_0", "PhysicalDiffusionCoefficients",
            "physical_diffusion_coefficients", "mass_flux"]
-
-
-def collision_frequency_nu_0(dimension, number_density, temperature, mass_1, mass_2, sigma_12):
-    """nu_0 of eq. (3.24): sqrt(pi) n sigma_12^{d-1} sqrt(2T (m_1+m_2)/(m_1 m_2))."""
-    d = np.asarray(dimension, dtype=float)
-    return (np.sqrt(np.pi) * number_density * sigma_12 ** (d - 1)
-            * np.sqrt(2.0 * temperature * (mass_1 + mass_2) / (mass_1 * mass_2)))
 
 
 @dataclass(frozen=True)

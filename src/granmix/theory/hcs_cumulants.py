@@ -24,9 +24,10 @@ van Noije & Ernst, which this module reproduces (:func:`van_noije_ernst_a2`, tes
 given gamma the two moment equations are linear in (a_{2,1}, a_{2,2}); gamma is then the root
 of zeta_1* - zeta_2* (safeguarded Newton in ln gamma, started from the Maxwellian gamma of
 :func:`granmix.temperature_ratio`). The collision integrals come from exact tables of the
-quadrature engine (:mod:`granmix.modified_sonine.tables`). x_1-derivatives along the HCS
+quadrature engine (:mod:`granmix.quadrature.pair_tables`). x_1-derivatives along the HCS
 branch (needed by eq. 3.25) are exact complex-step derivatives with implicit differentiation,
-as in :mod:`granmix.theory.hcs`.
+as in :mod:`granmix.theory.hcs`. The result is the one HCS type,
+:class:`~granmix.theory.hcs.HomogeneousCoolingState`.
 
 Units: n = 1, T = 1, sigma_12 = 1, m_1 = mu_12, m_2 = mu_21 (m_1 + m_2 = 1); reduced rates
 are divided by nu_0 of eq. (3.24). Derivation: docs/modified_sonine.md.
@@ -38,12 +39,13 @@ from dataclasses import dataclass, fields
 
 import numpy as np
 
-from ..mixture import Mixture
-from ..theory.hcs import temperature_ratio as maxwellian_temperature_ratio
-from ..theory.roots import safeguarded_newton
-from .tables import Template, pair_table
+from ..mixture import Mixture, collision_frequency_nu_0, partial_temperatures
+from ..quadrature.pair_tables import linearized_pair_moment, pair_table
+from .hcs import HomogeneousCoolingState
+from .hcs import temperature_ratio as maxwellian_temperature_ratio
+from .roots import safeguarded_newton
 
-__all__ = ["CumulantHCS", "hcs_with_cumulants", "van_noije_ernst_a2"]
+__all__ = ["hcs_with_cumulants", "van_noije_ernst_a2", "MassGroup", "mass_groups"]
 
 _H = 1e-30  # complex-step size
 
@@ -59,8 +61,9 @@ def van_noije_ernst_a2(dimension, alpha):
 
 
 @dataclass(frozen=True)
-class _Group:
-    """Constants of a set of points sharing (dimension, mass ratio): tables and parameters."""
+class MassGroup:
+    """Points of a mixture grid that share (dimension, mass ratio), in the units above, with
+    the exact pair tables of their masses (built once per group, cached)."""
 
     d: int
     m1: float
@@ -73,7 +76,8 @@ class _Group:
 
     @property
     def nu_0(self) -> float:
-        return float(np.sqrt(np.pi) * np.sqrt(2.0 / (self.m1 * self.m2)))
+        """nu_0 of eq. (3.24) in these units (n = T = sigma_12 = 1)."""
+        return float(collision_frequency_nu_0(self.d, 1.0, 1.0, self.m1, self.m2, 1.0))
 
     def tables(self):
         d = self.d
@@ -81,30 +85,7 @@ class _Group:
                 pair_table(d, 1.0, 1.0))
 
 
-def _weighted(tab, test, T_i, T_j, m_i, m_j, alpha, d, *, like=False):
-    """Coefficients (of 1, a_{2,i}, a_{2,j}) of K_ij[phi_i phi_j Psi_test], linearized.
-
-    phi = 1 + a_2 S2(m v^2/2T). For a like pair (``like``: one table for unit masses,
-    evaluated at T/m) both particles belong to species i, and the caller adds the last two.
-    """
-    if like:
-        Ti_eval, Tj_eval = T_i / m_i, T_j / m_j
-    else:
-        Ti_eval, Tj_eval = T_i, T_j
-
-    def E(p, q):
-        return tab.evaluate(Template(test, p, q), Ti_eval, Tj_eval, alpha)
-
-    base = E(0, 0)
-    b_i = m_i / (2.0 * T_i)
-    b_j = m_j / (2.0 * T_j)
-    c0 = d * (d + 2) / 8.0
-    corr_i = 0.5 * b_i**2 * E(2, 0) - 0.5 * (d + 2) * b_i * E(1, 0) + c0 * base
-    corr_j = 0.5 * b_j**2 * E(0, 2) - 0.5 * (d + 2) * b_j * E(0, 1) + c0 * base
-    return base, corr_i, corr_j
-
-
-def _species_moments(g: _Group, x1, g1, g2):
+def _species_moments(g: MassGroup, x1, g1, g2):
     """Linear forms in (a_21, a_22): zeta_i (unreduced) and the V^4 collision moments.
 
     Returns dicts zeta[i] = (const, coef a21, coef a22), v4[i] likewise, i in (1, 2).
@@ -122,11 +103,12 @@ def _species_moments(g: _Group, x1, g1, g2):
         out = {}
         for test in ("V2", "V4"):
             # like collisions (sigma_ii/sigma_12)^{d-1}: both particles carry a_{2,i}
-            b, ci, cj = _weighted(tlike, test, T[i], T[i], m[i], m[i], a_like[i], d, like=True)
+            b, ci, cj = linearized_pair_moment(tlike, test, T[i], T[i], m[i], m[i], a_like[i], d,
+                                               like=True)
             like_const = x[i] * s[i] ** (d - 1) * b
             like_self = x[i] * s[i] ** (d - 1) * (ci + cj)
             # cross collisions (sigma_12 = 1)
-            b, ci, cj = _weighted(tab, test, T[i], T[j], m[i], m[j], g.alpha_12, d)
+            b, ci, cj = linearized_pair_moment(tab, test, T[i], T[j], m[i], m[j], g.alpha_12, d)
             const = like_const + x[j] * b
             coef_i = like_self + x[j] * ci
             coef_j = x[j] * cj
@@ -137,12 +119,10 @@ def _species_moments(g: _Group, x1, g1, g2):
     return zeta, v4
 
 
-def _solve_cumulants(g: _Group, x1, log_gamma):
+def _solve_cumulants(g: MassGroup, x1, log_gamma):
     """(a_21, a_22, zeta_1*, zeta_2*) at given x_1 and ln gamma (complex-safe)."""
     d = g.d
-    gam = np.exp(log_gamma)
-    den = 1.0 + x1 * (gam - 1.0)
-    g1, g2 = gam / den, 1.0 / den
+    g1, g2 = partial_temperatures(x1, np.exp(log_gamma))
     zeta, v4 = _species_moments(g, x1, g1, g2)
     m = {1: g.m1, 2: g.m2}
     T = {1: g1, 2: g2}
@@ -170,7 +150,7 @@ def _mismatch(g, x1, log_gamma):
     return z1 - z2
 
 
-def _root(g: _Group, x1, start, *, tol=1e-13, max_iter=100):
+def _root(g: MassGroup, x1, start, *, tol=1e-13, max_iter=100):
     """ln gamma with zeta_1* = zeta_2*: safeguarded Newton (complex-step slope) in a bracket."""
     x = np.array(start, dtype=float)
     lo, hi = x - 0.25, x + 0.25
@@ -195,78 +175,52 @@ def _root(g: _Group, x1, start, *, tol=1e-13, max_iter=100):
                               what="HCS temperature ratio with cumulants")
 
 
-@dataclass(frozen=True)
-class CumulantHCS:
-    """HCS of the mixture with fourth cumulants (arrays of the mixture shape).
+def mass_groups(mixture: Mixture):
+    """Split a mixture grid into points of equal (dimension, mass ratio).
 
-    ``temperature_ratio`` gamma = T_1/T_2, ``gamma_1``, ``gamma_2`` (T_i/T), ``zeta_star``
-    (zeta^(0)/nu_0), ``a2_1``, ``a2_2`` (fourth cumulants), ``d_x1_gamma_1`` =
-    d(x_1 gamma_1)/dx_1 and ``d_zeta_star`` = d zeta*/dx_1 at constant p, T along the branch;
-    ``maxwellian_temperature_ratio`` is gamma with a_2 = 0 (eq. b12) for comparison.
+    Yields ``(group, x_1, index)``: the :class:`MassGroup` of those points, their mole
+    fractions x_1 and their indices into the flattened grid.
     """
-
-    temperature_ratio: np.ndarray
-    gamma_1: np.ndarray
-    gamma_2: np.ndarray
-    zeta_star: np.ndarray
-    a2_1: np.ndarray
-    a2_2: np.ndarray
-    d_x1_gamma_1: np.ndarray
-    d_zeta_star: np.ndarray
-    maxwellian_temperature_ratio: np.ndarray
-    d_gamma_1: np.ndarray
-    d_gamma_2: np.ndarray
-    d_a2_1: np.ndarray
-    d_a2_2: np.ndarray
-
-    def as_dict(self) -> dict[str, np.ndarray]:
-        return {f.name: getattr(self, f.name) for f in fields(self)}
-
-
-def _groups(mixture: Mixture):
-    """Split a mixture grid into index sets of equal (dimension, mass ratio)."""
     shape = mixture.shape
     d = np.broadcast_to(mixture.dimension, shape).ravel()
     mu = np.broadcast_to(mixture.mass_ratio, shape).ravel()
     keys = np.stack([d.astype(float), mu], axis=-1)
     uniq, inverse = np.unique(keys, axis=0, return_inverse=True)
     for k, (dd, mm) in enumerate(uniq):
-        yield int(dd), float(mm), np.nonzero(inverse.ravel() == k)[0]
+        idx = np.nonzero(inverse.ravel() == k)[0]
+        g = MassGroup(
+            d=int(dd), m1=float(mm) / (1.0 + float(mm)), m2=1.0 / (1.0 + float(mm)),
+            s1=_flat(mixture.sigma_1_over_sigma_12, shape)[idx],
+            s2=_flat(mixture.sigma_2_over_sigma_12, shape)[idx],
+            alpha_11=_flat(mixture.alpha_11, shape)[idx],
+            alpha_22=_flat(mixture.alpha_22, shape)[idx],
+            alpha_12=_flat(mixture.alpha_12, shape)[idx],
+        )
+        yield g, _flat(mixture.x_1, shape)[idx], idx
 
 
 def _flat(arr, shape):
     return np.broadcast_to(np.asarray(arr, dtype=float), shape).ravel()
 
 
-def _group(mixture: Mixture, d: int, mu: float, idx) -> tuple[_Group, np.ndarray]:
-    shape = mixture.shape
-    g = _Group(
-        d=d, m1=mu / (1.0 + mu), m2=1.0 / (1.0 + mu),
-        s1=_flat(mixture.sigma_1_over_sigma_12, shape)[idx],
-        s2=_flat(mixture.sigma_2_over_sigma_12, shape)[idx],
-        alpha_11=_flat(mixture.alpha_11, shape)[idx],
-        alpha_22=_flat(mixture.alpha_22, shape)[idx],
-        alpha_12=_flat(mixture.alpha_12, shape)[idx],
-    )
-    return g, _flat(mixture.x_1, shape)[idx]
-
-
-def hcs_with_cumulants(mixture: Mixture) -> CumulantHCS:
+def hcs_with_cumulants(mixture: Mixture) -> HomogeneousCoolingState:
     """Solve gamma, a_{2,1}, a_{2,2} of the HCS (linearized Sonine theory) on a mixture grid.
 
-    Points are grouped by (dimension, mass ratio); each group builds (once, cached) the exact
-    collision tables of its masses, so a curve of fixed mass ratio costs about a second the
-    first time and milliseconds afterwards.
+    Returns the one HCS type, :class:`~granmix.theory.hcs.HomogeneousCoolingState`, with the
+    cumulants and their x_1-derivatives filled in and ``maxwellian_temperature_ratio`` the
+    gamma of eq. (b12) for comparison. Points are grouped by (dimension, mass ratio)
+    (:func:`mass_groups`); each group builds (once, cached) the exact collision tables of its
+    masses, so a curve of fixed mass ratio costs about a second the first time and
+    milliseconds afterwards.
     """
     if not isinstance(mixture, Mixture):
         raise TypeError(f"mixture must be a granmix.Mixture, got {type(mixture).__name__}")
     shape = mixture.shape
     n = int(np.prod(shape, dtype=int))
     gamma_m = _flat(maxwellian_temperature_ratio(mixture), shape)
-    names = [f.name for f in fields(CumulantHCS)]
+    names = [f.name for f in fields(HomogeneousCoolingState)]
     out = {k: np.empty(n) for k in names}
-    for d, mu, idx in _groups(mixture):
-        g, x1 = _group(mixture, d, mu, idx)
+    for g, x1, idx in mass_groups(mixture):
         log_g = _root(g, x1, np.log(gamma_m[idx]))
         a21, a22, z1, _ = _solve_cumulants(g, x1, log_g)
         # implicit differentiation of the root, then total x_1-derivatives along the branch
@@ -276,22 +230,21 @@ def hcs_with_cumulants(mixture: Mixture) -> CumulantHCS:
         xc = x1 + 1j * _H
         lc = log_g + 1j * _H * dlog
         a21c, a22c, zc, _ = _solve_cumulants(g, xc, lc)
-        gc = np.exp(lc)
-        g1c = gc / (1.0 + xc * (gc - 1.0))
-        g2c = 1.0 / (1.0 + xc * (gc - 1.0))
+        g1c, g2c = partial_temperatures(xc, np.exp(lc))
         gam = np.exp(log_g)
-        den = 1.0 + x1 * (gam - 1.0)
         out["temperature_ratio"][idx] = gam
-        out["gamma_1"][idx] = gam / den
-        out["gamma_2"][idx] = 1.0 / den
+        out["gamma_1"][idx], out["gamma_2"][idx] = partial_temperatures(x1, gam)
         out["zeta_star"][idx] = np.real(z1)
+        out["dgamma_dx1"][idx] = gam * dlog
+        out["d_x1_gamma_1"][idx] = (xc * g1c).imag / _H
+        out["d_gamma_1_squared"][idx] = (g1c**2).imag / _H
+        out["d_gamma_2_squared"][idx] = (g2c**2).imag / _H
+        out["d_zeta_star"][idx] = zc.imag / _H
         out["a2_1"][idx] = np.real(a21)
         out["a2_2"][idx] = np.real(a22)
-        out["d_x1_gamma_1"][idx] = (xc * g1c).imag / _H
-        out["d_zeta_star"][idx] = zc.imag / _H
+        out["d_a2_1"][idx] = np.imag(a21c) / _H
+        out["d_a2_2"][idx] = np.imag(a22c) / _H
         out["maxwellian_temperature_ratio"][idx] = gamma_m[idx]
         out["d_gamma_1"][idx] = g1c.imag / _H
         out["d_gamma_2"][idx] = g2c.imag / _H
-        out["d_a2_1"][idx] = np.imag(a21c) / _H
-        out["d_a2_2"][idx] = np.imag(a22c) / _H
-    return CumulantHCS(**{k: v.reshape(shape) for k, v in out.items()})
+    return HomogeneousCoolingState(**{k: v.reshape(shape) for k, v in out.items()})

@@ -1,6 +1,6 @@
 r"""Exact tabulation of pair collision integrals between Maxwellians at any temperatures.
 
-The modified first Sonine approximation and the HCS cumulants need collision integrals
+The HCS with fourth cumulants and the modified first Sonine approximation need collision integrals
 
 .. math:: K_{ij}[\Psi] = \sigma_{ij}^{d-1}\int d\mathbf v_1 d\mathbf v_2 F_i F_j
           \int d\hat\sigma\,\Theta(\hat\sigma\cdot\mathbf g)(\hat\sigma\cdot\mathbf g)\,\Psi
@@ -27,7 +27,7 @@ degree k in the velocities, whose coefficients do not depend on the temperatures
 with T_n the Chebyshev polynomials and L the degree of :math:`\Psi` in the post-collisional
 velocities. The coefficients c_ln depend only on (d, mu_ij) and are obtained by interpolation
 from (k+1)(L+1) exact engine evaluations; the representation is then exact to round-off
-(checked against direct engine calls in tests/modified_sonine).
+(checked against direct engine calls in tests/quadrature/test_pair_tables.py).
 
 Integrands (the ``Template`` names)
 -----------------------------------
@@ -46,7 +46,7 @@ import numpy as np
 
 from ..quadrature.engine import collision_integral
 
-__all__ = ["Template", "PairTable", "pair_table", "TEMPLATES"]
+__all__ = ["Template", "PairTable", "pair_table", "TEMPLATES", "linearized_pair_moment"]
 
 #: degree in the velocities and in lambda = 1 + alpha of each test-function change
 _TEST_DEGREES = {"V2": (2, 2), "V4": (4, 4), "dV.V1": (2, 1), "dV.V2": (2, 1)}
@@ -169,3 +169,29 @@ def pair_table(dimension: int, mass_i: float, mass_j: float,
         vander = np.vander(lam, L + 1, increasing=True)
         coefficients[tpl] = np.linalg.solve(vander, in_w)  # (L+1 powers of lambda, k+1)
     return PairTable(d, float(mass_i), float(mass_j), coefficients)
+
+
+def linearized_pair_moment(tab, test, T_i, T_j, m_i, m_j, alpha, d, *, like=False):
+    """Coefficients (of 1, a_{2,i}, a_{2,j}) of K_ij[phi_i phi_j Psi_test], linearized.
+
+    phi = 1 + a_2 S2(m v^2/2T), S2 the second Sonine polynomial: the pair integral of the
+    test-function change ``test`` (a :data:`TEMPLATES` name) between two distributions with
+    fourth cumulants, to first order in the cumulants, from the exact table ``tab``. For a
+    like pair (``like``: one table for unit masses, evaluated at T/m) both particles belong
+    to species i, and the caller adds the last two.
+    """
+    if like:
+        Ti_eval, Tj_eval = T_i / m_i, T_j / m_j
+    else:
+        Ti_eval, Tj_eval = T_i, T_j
+
+    def E(p, q):
+        return tab.evaluate(Template(test, p, q), Ti_eval, Tj_eval, alpha)
+
+    base = E(0, 0)
+    b_i = m_i / (2.0 * T_i)
+    b_j = m_j / (2.0 * T_j)
+    c0 = d * (d + 2) / 8.0
+    corr_i = 0.5 * b_i**2 * E(2, 0) - 0.5 * (d + 2) * b_i * E(1, 0) + c0 * base
+    corr_j = 0.5 * b_j**2 * E(0, 2) - 0.5 * (d + 2) * b_j * E(0, 1) + c0 * base
+    return base, corr_i, corr_j
