@@ -4,7 +4,7 @@
 * :mod:`granmix.dsmc.measure` — estimates with error bars (D* from MSD and Green-Kubo,
   T_1/T_2, a_2, zeta*),
 * :mod:`granmix.dsmc.parallel` — replicas on a process pool or a Dask cluster,
-* :mod:`granmix.dsmc.cli` — the ``dsmc`` command group.
+* :mod:`granmix.cli.dsmc` — the ``dsmc`` command group (``granmix dsmc ...``).
 
 See docs/dsmc.md for the algorithm and the units.
 """

@@ -4,9 +4,15 @@ Boundaries Lambda = 0 from :func:`granmix.segregation_diagram.phase_diagram` (ve
 marching squares). Fig. 14: alpha = 0.8, x_1 = 0.1 (a) and 0.5 (b), first (dashed) and second
 (solid) Sonine. Fig. 15: x_1 = 0.7, alpha = 0.9, 0.7, 0.5, second Sonine. BNE (Lambda > 0) lies
 above each curve.
+
+:func:`write_phase_diagram` draws the diagram of any fixed d, x_1 and alphas with requested
+points marked, and writes its boundary data (``granmix segregation --phase-diagram``).
 """
 
 from __future__ import annotations
+
+import csv
+from pathlib import Path
 
 import numpy as np
 
@@ -107,6 +113,77 @@ def _h15(data):
     return [("Fig. 15: boundary m_1/m_2 at sigma_1/sigma_2=4, alpha=0.9 | 0.7 | 0.5",
              " | ".join(f"{v:.3f}" for v in vals),
              "dissipation shrinks BNE; 0.9 and 0.7 similar")]
+
+
+def plot_phase_diagram(diagrams: dict, points=None):
+    """A figure of the boundaries Lambda = 0 of ``diagrams`` ({order: PhaseDiagram}, as from
+    :func:`granmix.segregation_diagram.phase_diagram`, one set of fixed parameters) in the
+    (sigma_1/sigma_2, m_1/m_2) plane, BNE above, RBNE below; ``points``: (k, 2) array of
+    (sigma_1/sigma_2, m_1/m_2) to mark. Call inside ``matplotlib.pyplot.rc_context(style.RC)``
+    for the figure style."""
+    fig, (ax,) = style.new_figure(1)
+    any_line = False
+    p = next(iter(diagrams.values())).parameters
+    for o, dg in diagrams.items():
+        lab = "first" if o == 1 else "second"
+        for k, pts in enumerate(dg.boundaries):
+            style.sonine_line(ax, pts[:, 0], pts[:, 1], lab, style.COLORS[0],
+                              label=f"{lab} Sonine" if k == 0 else None)
+            any_line = True
+    if points is not None:
+        pts = np.asarray(points, dtype=float).reshape(-1, 2)
+        ax.plot(pts[:, 0], pts[:, 1], "k+", ms=6, label="requested point(s)")
+    ax.set_xlabel(r"$\sigma_1/\sigma_2$")
+    ax.set_ylabel(r"$m_1/m_2$")
+    ax.set_yscale("log")
+    ax.set_title(f"$d={int(p['dimension'])}$, $x_1={float(p['mole_fraction']):g}$, "
+                 f"$\\alpha_{{11}}={float(p['alpha_11']):g}$, "
+                 f"$\\alpha_{{22}}={float(p['alpha_22']):g}$, "
+                 f"$\\alpha_{{12}}={float(p['alpha_12']):g}$", fontsize=7.5)
+    ax.text(0.97, 0.95, "BNE above", transform=ax.transAxes, ha="right", va="top")
+    ax.text(0.97, 0.05, "RBNE below", transform=ax.transAxes, ha="right", va="bottom")
+    ax.legend(loc="upper left")
+    if not any_line:
+        style.note(ax, "no boundary Lambda = 0 in this range", loc=(0.03, 0.5))
+    return fig
+
+
+def write_phase_boundaries(diagrams: dict, path) -> Path:
+    """Write the boundary points of ``diagrams`` ({order: PhaseDiagram}) to the CSV file
+    ``path``: columns order, piece, diameter_ratio, mass_ratio (full precision)."""
+    path = Path(path)
+    with path.open("w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(["order", "piece", "diameter_ratio", "mass_ratio"])
+        for o, dg in diagrams.items():
+            for k, pts in enumerate(dg.boundaries):
+                for x, y in pts:
+                    w.writerow([o, k, repr(float(x)), repr(float(y))])
+    return path
+
+
+def write_phase_diagram(png, *, dimension: int, mole_fraction: float, alpha_11: float,
+                        alpha_22: float, alpha_12: float, orders=(1, 2),
+                        diameter_ratio_range=(1.0, 5.0), mass_ratio_range=(0.05, 10.0),
+                        resolution: int = 400, points=None) -> tuple[Path, Path]:
+    """Compute the BNE/RBNE phase diagram at fixed d, x_1 and alphas
+    (:func:`granmix.segregation_diagram.phase_diagram`), draw it to the image ``png``
+    (:func:`plot_phase_diagram`, ``points`` marked) and write the boundary data next to it
+    with suffix .csv (:func:`write_phase_boundaries`). Returns (image path, CSV path)."""
+    import matplotlib.pyplot as plt
+
+    diagrams = phase_diagram(dimension=dimension, orders=orders,
+                             diameter_ratio_range=diameter_ratio_range,
+                             mass_ratio_range=mass_ratio_range, resolution=resolution,
+                             mole_fraction=mole_fraction, alpha_11=alpha_11,
+                             alpha_22=alpha_22, alpha_12=alpha_12)
+    png = Path(png)
+    with plt.rc_context(style.RC):
+        fig = plot_phase_diagram(diagrams, points)
+        png.parent.mkdir(parents=True, exist_ok=True)
+        fig.savefig(png)
+        plt.close(fig)
+    return png, write_phase_boundaries(diagrams, png.with_suffix(".csv"))
 
 
 FIGURES = [

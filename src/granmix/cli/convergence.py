@@ -1,25 +1,25 @@
 """``granmix convergence``: D*, D_p*, D'*, Lambda and the condition number per Sonine order N.
 
-The pure computation is :func:`granmix.convergence.convergence_table`; this module only parses
-the shared mixture options (one point) and writes the rows (:func:`granmix.cli_options.write_rows`).
+The pure computation is :func:`granmix.convergence.convergence_table` (rows:
+:meth:`granmix.convergence.ConvergenceTable.to_rows`); this module only parses the shared
+mixture options (one point) and writes the rows (:func:`granmix.cli.options.emit`).
 """
 
 from __future__ import annotations
 
-import sys
-import warnings
-
 import click
 
-from .cli_options import (
+from .options import (
+    emit,
     mixture_options,
+    output_options,
     reference_keyword,
     reference_option,
+    report_warnings,
     single_mixture_from_options,
-    write_rows,
 )
 
-__all__ = ["convergence_command"]
+__all__ = ["convergence", "MAX_ORDER"]
 
 #: the order-N systems beyond this are slow (node sets grow as N^4) and ill-conditioned
 MAX_ORDER = 10
@@ -31,9 +31,9 @@ MAX_ORDER = 10
               help="highest Sonine order N (N >= 3 by exact quadrature: ~0.03 s at N = 5, "
                    "~0.1 s at N = 6; a few times more with --reference hcs-cumulants)")
 @reference_option
-@click.option("--format", "fmt", type=click.Choice(["table", "json", "csv"]), default="table",
-              show_default=True, help="output format")
-def convergence_command(max_order: int, reference: str, fmt: str, **options) -> None:
+@output_options
+def convergence(max_order: int, reference: str, fmt: str, columns: str | None,
+                **options) -> None:
     """Convergence of the Sonine expansion at one mixture point: one row per order N = 1..max.
 
     N = 1, 2 are the closed forms (eqs. 3.25-3.27, a28-a31), N >= 3 the order-N Galerkin
@@ -46,18 +46,15 @@ def convergence_command(max_order: int, reference: str, fmt: str, **options) -> 
     Example:
       granmix convergence --dimension 3 --alpha 0.5 --max-order 6
     """
-    from .convergence import convergence_table
+    from ..convergence import convergence_table
 
     mix = single_mixture_from_options(options, "convergence")
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always", RuntimeWarning)
+    with report_warnings():
         table = convergence_table(mix, range(1, max_order + 1),
                                   reference=reference_keyword(reference))
-    for w in caught:
-        click.echo(f"warning: {w.message}", err=True)
     p = {k: float(v) for k, v in table.mixture.as_dict().items()}
     title = (f"granmix: Sonine convergence, d={int(p['dimension'])}, x1={p['mole_fraction']:g}, "
              f"m1/m2={p['mass_ratio']:g}, s1/s2={p['diameter_ratio']:g}, "
              f"a11={p['alpha_11']:g}, a22={p['alpha_22']:g}, a12={p['alpha_12']:g}"
              + ("" if reference == "maxwellian" else ", reference: HCS with fourth cumulants"))
-    write_rows(table.to_rows(), fmt, sys.stdout, title)
+    emit(table.to_rows(), fmt, title, columns=columns)

@@ -11,26 +11,23 @@ checkpoints go to ``--out/checkpoints`` and finished replicas to ``--out/replica
 
 Exit status: 0 for a converged result, 3 when the run's own diagnostics say it is not
 converged (the reasons are printed and stored in result.json), 2 for bad input, 130 when
-interrupted. The computation lives in :mod:`granmix.dsmc.study`; this module only parses
-options and prints.
-
-Usable as ``python -m granmix.dsmc.cli ...`` or registered as a sub-group of the main CLI.
+interrupted (with the message how to resume). The computation lives in
+:mod:`granmix.dsmc.study`; this module only parses options and prints. Errors go through the
+one error path of :func:`granmix.cli.main` (``granmix dsmc ...``, ``python -m granmix dsmc
+...``).
 """
 
 from __future__ import annotations
 
 import math
-import sys
 from pathlib import Path
 
 import click
 
-from ..cli_options import mixture_options, single_mixture_from_options
-from ..mixture import ParameterError
-from .parallel import default_workers
-from .policy import PILOT_PARTICLES
-from .run import TIME_MODES
-from .study import (
+from ..dsmc.parallel import default_workers
+from ..dsmc.policy import PILOT_PARTICLES
+from ..dsmc.run import TIME_MODES
+from ..dsmc.study import (
     COMMANDS,
     command_mixture,
     pilot_key,
@@ -38,8 +35,10 @@ from .study import (
     read_pilot,
     run_measurement,
 )
+from ..mixture import ParameterError
+from .options import mixture_options, single_mixture_from_options
 
-__all__ = ["dsmc", "main", "EXIT_NOT_CONVERGED"]
+__all__ = ["dsmc", "EXIT_NOT_CONVERGED"]
 
 #: exit status of a run whose diagnostics say it is not a result
 EXIT_NOT_CONVERGED = 3
@@ -171,29 +170,26 @@ def _make_command(command: str):
             collisions_per_particle, sample_interval, pilot_particles, seed, out, resume,
             workers, scheduler, local_cluster, quiet, **options):
         out_dir = Path(out) if out else Path("results") / "dsmc" / command
-        try:
-            mix = single_mixture_from_options(options, f"dsmc {command}")
-            mix = command_mixture(
-                command, dimension=int(mix.dimension), mole_fraction=float(mix.x_1),
-                mass_ratio=float(mix.mass_ratio), diameter_ratio=float(mix.diameter_ratio),
-                alpha_11=float(mix.alpha_11), alpha_22=float(mix.alpha_22),
-                alpha_12=float(mix.alpha_12))
-            for name, v in (("replicas", replicas), ("workers", workers),
-                            ("pilot_particles", pilot_particles)):
-                if v is not None and v < 1:
-                    raise ParameterError(f"{name} must be an integer >= 1, got {v}")
-            key = pilot_key(command, mix, particles, seed, pilot_particles)
-            pilot = read_pilot(out_dir / "plan.json", key) if resume else None
-            with _Status(quiet) as status:
-                plan = plan_measurement(
-                    command, mix, particles=particles, replicas=replicas, seed=seed,
-                    time=time_mode, block_length=block_length, transient=transient,
-                    sample_interval=sample_interval, blocks=blocks,
-                    collisions_per_particle=collisions_per_particle, pilot=pilot,
-                    pilot_particles=pilot_particles, progress=status)
-        except ParameterError as exc:
-            click.echo(f"error: {exc}", err=True)
-            ctx.exit(2)
+        # bad input raises ParameterError / click.UsageError: one line and exit 2 (cli.main)
+        mix = single_mixture_from_options(options, f"dsmc {command}")
+        mix = command_mixture(
+            command, dimension=int(mix.dimension), mole_fraction=float(mix.x_1),
+            mass_ratio=float(mix.mass_ratio), diameter_ratio=float(mix.diameter_ratio),
+            alpha_11=float(mix.alpha_11), alpha_22=float(mix.alpha_22),
+            alpha_12=float(mix.alpha_12))
+        for name, v in (("replicas", replicas), ("workers", workers),
+                        ("pilot_particles", pilot_particles)):
+            if v is not None and v < 1:
+                raise ParameterError(f"{name} must be an integer >= 1, got {v}")
+        key = pilot_key(command, mix, particles, seed, pilot_particles)
+        pilot = read_pilot(out_dir / "plan.json", key) if resume else None
+        with _Status(quiet) as status:
+            plan = plan_measurement(
+                command, mix, particles=particles, replicas=replicas, seed=seed,
+                time=time_mode, block_length=block_length, transient=transient,
+                sample_interval=sample_interval, blocks=blocks,
+                collisions_per_particle=collisions_per_particle, pilot=pilot,
+                pilot_particles=pilot_particles, progress=status)
         summary = _run_with_progress(command, plan, replicas, out_dir, resume, workers,
                                      scheduler, local_cluster, quiet, key)
         if summary is None:
@@ -282,21 +278,3 @@ def dsmc():
 
 for _name in COMMANDS:
     dsmc.add_command(_make_command(_name))
-
-
-def main(argv: list[str] | None = None) -> int:
-    """Entry point: parse ``argv``, run, return the exit code (2 for bad parameters)."""
-    try:
-        rv = dsmc.main(args=argv, prog_name="dsmc", standalone_mode=False)
-    except click.exceptions.Exit as exc:
-        return exc.exit_code
-    except click.exceptions.Abort:
-        return 130
-    except click.ClickException as exc:
-        click.echo(f"error: {exc.format_message()}", err=True)
-        return 2
-    return rv if isinstance(rv, int) else 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

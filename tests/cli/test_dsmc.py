@@ -1,5 +1,5 @@
-"""The dsmc command group: outputs, determinism, resume, verdict and exit status, one-line
-errors, no warnings."""
+"""The dsmc command group (`granmix dsmc ...`): outputs, determinism, resume, verdict and exit
+status, one-line errors, no warnings."""
 
 import json
 import os
@@ -12,7 +12,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from granmix.dsmc.cli import main
+from granmix.cli import main as granmix_main
+
+
+def main(argv):
+    """`granmix dsmc ARGV...` in this process."""
+    return granmix_main(["dsmc", *argv])
+
 
 # run length from the policy (pilot on the same 400 particles): a few seconds
 ARGS = ["--dimension", "3", "--alpha", "0.7", "--particles", "400", "--replicas", "2",
@@ -107,7 +113,7 @@ def test_ctrl_c_leaves_a_valid_checkpoint_and_resume_completes(tmp_path):
     args = ["hcs", "--particles", "10000", "--replicas", "1", "--collisions-per-particle", "800",
             "--alpha", "0.8", "--seed", "9", "--workers", "1", "--quiet"]
     out = tmp_path / "run"
-    proc = subprocess.Popen([sys.executable, "-m", "granmix.dsmc.cli", *args, "--out", str(out)],
+    proc = subprocess.Popen([sys.executable, "-m", "granmix", "dsmc", *args, "--out", str(out)],
                             env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                             preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     deadline = time.time() + 120
@@ -131,7 +137,7 @@ def test_no_python_warnings_in_the_output(tmp_path):
     env["PYTHONPATH"] = str(Path(__file__).resolve().parents[2] / "src") + os.pathsep + \
         env.get("PYTHONPATH", "")
     proc = subprocess.run(
-        [sys.executable, "-m", "granmix.dsmc.cli", "tracer-diffusion", "--mass-ratio", "5",
+        [sys.executable, "-m", "granmix", "dsmc", "tracer-diffusion", "--mass-ratio", "5",
          "--diameter-ratio", "0.5", "--alpha", "0.5", "--particles", "300", "--replicas", "1",
          "--blocks", "10", "--workers", "1", "--quiet", "--out", str(tmp_path / "t")],
         env=env, capture_output=True, text=True, timeout=600)
@@ -145,7 +151,7 @@ def test_undefined_theory_values_say_why_in_one_word(capsys):
     """Where the second Sonine D* is undefined the table shows one word and the reason once
     below (a hot tracer: mu = 5.7, omega = 0.2, alpha_12 = 0.1)."""
     from granmix import Mixture
-    from granmix.dsmc.cli import _print_table
+    from granmix.cli.dsmc import _print_table
     from granmix.dsmc.measure import Estimate
     from granmix.dsmc.reference import theory_values
 
@@ -174,7 +180,7 @@ def test_undefined_theory_values_say_why_in_one_word(capsys):
 
 def test_the_granmix_program_passes_the_exit_status_on(tmp_path, capsys):
     """`granmix dsmc ...` (the installed program) exits 2 for bad input and 3 for a run that
-    is not converged, like `python -m granmix.dsmc.cli`."""
+    is not converged, like `python -m granmix dsmc`."""
     from granmix.cli import main as granmix_main
 
     assert granmix_main(["dsmc", "hcs", "--alpha", "1.5", "--out", str(tmp_path / "a")]) == 2

@@ -1,24 +1,41 @@
 """Shared pieces of the command-line interface (no commands here, so every command module
 can import them without import cycles): value/range parsing, the mixture options, the
-table/JSON/CSV writer.
+``--format``/``--columns`` options, the table/JSON/CSV writer and the warning report.
+
+Output formats (:func:`write_rows`): ``table`` (default) fits in :data:`TABLE_WIDTH` columns:
+mixture parameters that are the same in every row go to the title, the others are repeated
+in every block, and the remaining columns are split into blocks, each at most
+:data:`TABLE_WIDTH` wide; ``wide`` is one table of all columns (as wide as it takes);
+``json`` and ``csv`` carry the stable field names. Numbers are the same in every format.
 """
 
 from __future__ import annotations
 
+import contextlib
 import csv
+import io
 import json
 import math
-from collections.abc import Callable
+import sys
+import warnings
+from collections.abc import Callable, Iterator
 
 import click
 import numpy as np
 
-from . import __version__
-from .io import to_jsonable
-from .mixture import Mixture, ParameterError, check_range
+from .. import __version__
+from ..io import to_jsonable
+from ..mixture import Mixture, ParameterError, check_range
+from ..tables import MIXTURE_FIELDS, select_columns
 
 __all__ = ["parse_values", "mixture_options", "mixture_from_options",
-           "single_mixture_from_options", "reference_option", "reference_keyword", "write_rows"]
+           "single_mixture_from_options", "reference_option", "reference_keyword",
+           "output_options", "write_rows", "emit", "report_warnings", "FORMATS", "TABLE_WIDTH"]
+
+#: values of --format
+FORMATS = ("table", "wide", "json", "csv")
+#: the most characters per line of the default table view
+TABLE_WIDTH = 100
 
 
 # ---------------------------------------------------------------------------- parameter parsing
@@ -128,6 +145,52 @@ def reference_keyword(value: str) -> str:
     return _REFERENCES[value]
 
 
+# ---------------------------------------------------------------------------- output options
+def output_options(func: Callable) -> Callable:
+    """Click decorator adding ``--format`` (``fmt``) and ``--columns`` (``columns``)."""
+    func = click.option(
+        "--columns", default=None, metavar="A,B,C",
+        help="only these fields, in this order, by their stable names (those of --format "
+             "json/csv); applies to every format")(func)
+    return click.option(
+        "--format", "fmt", type=click.Choice(FORMATS), default="table", show_default=True,
+        help=f"output format: table (fits in {TABLE_WIDTH} columns, split into blocks), wide "
+             "(one table of all columns), json or csv (stable field names)")(func)
+
+
+def emit(rows: list[dict], fmt: str, title: str, *, columns: str | None = None,
+         output: str | None = None) -> None:
+    """Write ``rows`` in format ``fmt`` to standard output or atomically to the file
+    ``output``; ``columns`` is the text of ``--columns`` (comma-separated field names)."""
+    if columns is not None:
+        try:
+            rows = select_columns(rows, columns.split(","))
+        except ParameterError as exc:
+            raise click.UsageError(f"--columns: {exc}") from None
+    fold = columns is None
+    if output:
+        from ..io import atomic_write_text
+
+        buf = io.StringIO()
+        write_rows(rows, fmt, buf, title, fold_constants=fold)
+        atomic_write_text(output, buf.getvalue())
+        click.echo(f"wrote {len(rows)} row(s) to {output}", err=True)
+    else:
+        write_rows(rows, fmt, sys.stdout, title, fold_constants=fold)
+
+
+@contextlib.contextmanager
+def report_warnings(show: bool = True) -> Iterator[None]:
+    """Collect the RuntimeWarnings of the block (flagged points) and print each as one line
+    ``warning: ...`` on standard error after it (none with ``show=False``)."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always" if show else "ignore", RuntimeWarning)
+        yield
+    for w in caught:
+        if show and issubclass(w.category, RuntimeWarning):
+            click.echo(f"warning: {w.message}", err=True)
+
+
 # ---------------------------------------------------------------------------- output formats
 def _csv_cell(v) -> str:
     if isinstance(v, (str, np.str_)):
@@ -138,8 +201,14 @@ def _csv_cell(v) -> str:
     return "nan" if math.isnan(f) else repr(f)
 
 
-def write_rows(rows: list[dict], fmt: str, stream, title: str = "") -> None:
-    """Write rows (dicts with the same keys) as a rich table, JSON or CSV."""
+def write_rows(rows: list[dict], fmt: str, stream, title: str = "", *,
+               fold_constants: bool = True, width: int = TABLE_WIDTH) -> None:
+    """Write rows (dicts with the same keys) as a table (``table``: blocks at most ``width``
+    characters wide; ``wide``: one table), JSON or CSV.
+
+    With ``fold_constants`` the table view moves the mixture parameters that are the same in
+    every row into the title.
+    """
     if fmt == "json":
         json.dump({"granmix_version": __version__,
                    "rows": to_jsonable(rows)},
@@ -152,17 +221,81 @@ def write_rows(rows: list[dict], fmt: str, stream, title: str = "") -> None:
         w.writeheader()
         for r in rows:
             w.writerow({k: _csv_cell(v) for k, v in r.items()})
-    else:
+    elif fmt == "wide":
         from rich.console import Console
-        from rich.table import Table
 
-        table = Table(title=title or None)
         keys = list(rows[0]) if rows else []
-        for k in keys:
-            table.add_column(_HEADERS.get(k, k), justify="right")
-        for r in rows:
-            table.add_row(*(_fmt(r[k]) for k in keys))
-        Console(file=stream, width=max(100, 12 * len(keys))).print(table)
+        Console(file=stream, width=max(100, 12 * len(keys))).print(_table(rows, keys, title))
+    else:
+        _write_blocks(rows, stream, title, fold_constants, width)
+
+
+def _table(rows: list[dict], keys: list[str], title: str):
+    from rich.table import Table
+
+    table = Table(title=title or None)
+    for k in keys:
+        table.add_column(_HEADERS.get(k, k), justify="right")
+    for r in rows:
+        table.add_row(*(_fmt(r[k]) for k in keys))
+    return table
+
+
+def _write_blocks(rows, stream, title, fold_constants, width):
+    """The table view: constant mixture parameters in the title (with ``fold_constants``),
+    the varying ones repeated as the first columns of every block; the other columns packed
+    into blocks of at most ``width`` characters, keeping the columns of one Sonine order
+    (field names ending in ``_N``) together where they fit."""
+    from rich.cells import cell_len
+    from rich.console import Console
+
+    keys = list(rows[0]) if rows else []
+    lead: list[str] = []
+    if fold_constants and rows:
+        constant = [k for k in keys if k in MIXTURE_FIELDS
+                    and all(_fmt(r[k]) == _fmt(rows[0][k]) for r in rows)]
+        if constant:
+            text = ", ".join(f"{_HEADERS.get(k, k)}={_fmt(rows[0][k])}" for k in constant)
+            title = f"{title}\n{text}" if title else text
+        keys = [k for k in keys if k not in constant]
+        lead = [k for k in keys if k in MIXTURE_FIELDS]
+    rest = [k for k in keys if k not in lead]
+
+    def cw(k):  # columns take content + 2 padding + 1 rule; the table 1 more rule
+        return max([cell_len(_HEADERS.get(k, k))] + [cell_len(_fmt(r[k])) for r in rows]) + 3
+
+    groups: list[list[str]] = []
+    for k in rest:
+        suffix = k.rsplit("_", 1)[-1] if k.rsplit("_", 1)[-1].isdigit() else None
+        if groups and suffix is not None and groups[-1][-1].endswith(f"_{suffix}"):
+            groups[-1].append(k)
+        else:
+            groups.append([k])
+    base = 1 + sum(cw(k) for k in lead)
+    blocks: list[list[str]] = []
+    used = base
+    for g in groups:
+        need = sum(cw(k) for k in g)
+        if blocks and used + need <= width:
+            blocks[-1] += g
+            used += need
+            continue
+        if base + need <= width or len(g) == 1:
+            blocks.append(list(g))
+            used = base + need
+            continue
+        for k in g:  # a group wider than a block: one column at a time
+            if blocks and used + cw(k) <= width and blocks[-1]:
+                blocks[-1].append(k)
+                used += cw(k)
+            else:
+                blocks.append([k])
+                used = base + cw(k)
+    if not blocks:
+        blocks = [[]]
+    console = Console(file=stream, width=width)
+    for i, block in enumerate(blocks):
+        console.print(_table(rows, lead + block, title if i == 0 else ""))
 
 
 _HEADERS = {
@@ -188,5 +321,3 @@ def _fmt(v) -> str:
     if math.isnan(f):
         return "nan"
     return f"{f:.6g}"
-
-

@@ -1,0 +1,70 @@
+"""``granmix coefficients``: D*, Dp*, D'* and Lambda of a grid of mixtures per Sonine order.
+
+The rows come from :func:`granmix.tables.coefficient_rows`; this module parses the options and
+writes them (:func:`granmix.cli.options.emit`).
+"""
+
+from __future__ import annotations
+
+import click
+
+from .options import (
+    emit,
+    mixture_from_options,
+    mixture_options,
+    output_options,
+    reference_keyword,
+    reference_option,
+    report_warnings,
+)
+
+__all__ = ["coefficients", "parse_orders"]
+
+
+@click.command()
+@mixture_options
+@click.option("--order", default="both", show_default=True,
+              help="Sonine approximation(s): 1, 2, both (= 1,2), or a list of orders N such as "
+                   "1,2,3,4 (N >= 3 by exact quadrature: about 10 ms per point at N = 4, "
+                   "40 ms with --reference hcs-cumulants)")
+@reference_option
+@output_options
+@click.option("--output", "-o", type=click.Path(dir_okay=False, writable=True), default=None,
+              help="write to this file instead of standard output")
+def coefficients(order: str, reference: str, fmt: str, columns: str | None,
+                 output: str | None, **options) -> None:
+    """Reduced diffusion coefficients D*, Dp*, D'* and Lambda (eqs. 3.23-3.27, a28-a31, 6.3).
+
+    Every mixture option takes one value, a list (0.5,0.7) or a range (0.5:1:6); the grid of
+    all combinations is evaluated, one row per point.
+
+    \b
+    Example:
+      granmix coefficients --dimension 3 --mole-fraction 0.2 --mass-ratio 4 --alpha 0.5:1:6
+      granmix coefficients --alpha 0.5:1:6 --columns alpha_12,D_star_1,D_star_2
+    """
+    from ..tables import coefficient_rows
+
+    mix = mixture_from_options(options)
+    orders = parse_orders(order)
+    ref = reference_keyword(reference)
+    with report_warnings():
+        rows = coefficient_rows(mix, orders, reference=ref)
+    title = ("granmix: reduced diffusion coefficients (first [1] and second [2] Sonine)"
+             if ref == "maxwellian" else "granmix: reduced diffusion coefficients, Sonine [N] "
+             "around the HCS reference with fourth cumulants")
+    emit(rows, fmt, title, columns=columns, output=output)
+
+
+def parse_orders(text: str) -> tuple[int, ...]:
+    """The orders of ``--order``: ``both`` = (1, 2) or distinct integers >= 1 such as 1,2,3."""
+    if text.strip() == "both":
+        return (1, 2)
+    try:
+        orders = tuple(int(v) for v in text.split(","))
+    except ValueError:
+        orders = ()
+    if not orders or min(orders) < 1 or len(set(orders)) != len(orders):
+        raise click.BadParameter(f"--order must be 'both' or distinct integers >= 1 such as "
+                                 f"1,2,3, got {text!r}")
+    return orders

@@ -1,0 +1,134 @@
+"""Rows of the command-line tables, callable from Python: one dict per mixture point.
+
+The ``granmix coefficients`` and ``granmix segregation`` commands print exactly these rows
+(:mod:`granmix.cli`); ``granmix convergence`` prints :meth:`granmix.convergence.ConvergenceTable.
+to_rows`. Field names are stable (scripts parse the JSON/CSV output, README "Output fields"):
+
+* :func:`coefficient_rows`: ``dimension, mole_fraction, mass_ratio, diameter_ratio, alpha_11,
+  alpha_22, alpha_12, temperature_ratio, zeta_star`` (with ``reference="hcs_cumulants"`` also
+  ``a2_1, a2_2``) and per Sonine order N ``D_star_N, D_p_star_N, D_prime_star_N, Lambda_N,
+  flags_N``;
+* :func:`segregation_rows`: the mixture parameters and per order ``Lambda_N, regime_N``;
+* :func:`select_columns`: a subset of the fields, by name (``--columns``).
+
+Warnings of flagged points (RuntimeWarning) pass through to the caller.
+
+>>> from granmix import Mixture
+>>> rows = coefficient_rows(Mixture.create(3, 0.5, 1.0, 1.0, alpha=1.0), orders=(1, 2))
+>>> [round(float(rows[0][k]), 6) for k in ("D_star_1", "D_star_2")]   # eqs. (3.31), (3.30)
+[0.75, 0.762931]
+>>> [{k: float(v) for k, v in r.items()} for r in select_columns(rows, ["alpha_12", "flags_2"])]
+[{'alpha_12': 1.0, 'flags_2': 0.0}]
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Sequence
+
+import numpy as np
+
+from .mixture import Mixture, ParameterError
+
+__all__ = ["MIXTURE_FIELDS", "coefficient_rows", "segregation_regime", "segregation_rows",
+           "select_columns"]
+
+#: the mixture parameters, first fields of every row (names of :meth:`Mixture.as_dict`)
+MIXTURE_FIELDS = ("dimension", "mole_fraction", "mass_ratio", "diameter_ratio", "alpha_11",
+                  "alpha_22", "alpha_12")
+
+
+def _rows(columns: dict, shape: tuple, integer: Iterable[str]) -> list[dict]:
+    """Split columns (arrays broadcastable to the grid ``shape``) into one row dict per grid
+    point (C order); ``integer`` fields become Python ints."""
+    flat = {k: np.broadcast_to(np.asarray(v), shape).reshape(-1) for k, v in columns.items()}
+    n = int(np.prod(shape, dtype=int))
+    rows = [{k: v[i] for k, v in flat.items()} for i in range(n)]
+    integer = list(integer)
+    for r in rows:
+        for k in integer:
+            r[k] = int(r[k])
+    return rows
+
+
+def coefficient_rows(mixture: Mixture, orders: Sequence[int] = (1, 2), *,
+                     reference: str = "maxwellian") -> list[dict]:
+    """D*, D_p*, D'*, Lambda and flags of every point of ``mixture`` for each Sonine order.
+
+    ``orders``: distinct integers >= 1 (N <= 2 closed forms with the Maxwellian reference,
+    the order-N solution otherwise, :func:`granmix.diffusion_coefficients`); ``reference``:
+    ``"maxwellian"`` (one HCS solve shared by all orders) or ``"hcs_cumulants"`` (adds the
+    fourth cumulants ``a2_1, a2_2``; ``temperature_ratio`` and ``zeta_star`` are then those of
+    the HCS with cumulants). Returns one dict per point of the flattened grid, fields as in
+    the module docstring; NaN marks a flagged coefficient (``flags_N`` says why).
+    """
+    from .theory.collision import collision_frequencies
+    from .theory.diffusion import diffusion_coefficients
+    from .theory.hcs import homogeneous_cooling_state
+
+    orders = tuple(int(o) for o in orders)
+    if not orders or min(orders) < 1 or len(set(orders)) != len(orders):
+        raise ParameterError(f"orders must be distinct integers >= 1, got {orders!r}")
+    hints = {}
+    if reference == "maxwellian":  # solve the HCS once for all orders
+        h = homogeneous_cooling_state(mixture)
+        hints = dict(hcs=h, frequencies=collision_frequencies(mixture, h.temperature_ratio))
+    results = {o: diffusion_coefficients(mixture, o, reference=reference, **hints)
+               for o in orders}
+    hcs = results[orders[0]].hcs
+    cols: dict[str, np.ndarray] = dict(mixture.as_dict())
+    cols["temperature_ratio"] = hcs.temperature_ratio
+    cols["zeta_star"] = hcs.zeta_star
+    if reference != "maxwellian":
+        cols["a2_1"] = hcs.a2_1
+        cols["a2_2"] = hcs.a2_2
+    for o, r in results.items():
+        cols[f"D_star_{o}"] = r.D_star
+        cols[f"D_p_star_{o}"] = r.D_p_star
+        cols[f"D_prime_star_{o}"] = r.D_prime_star
+        cols[f"Lambda_{o}"] = r.thermal_diffusion_factor
+        cols[f"flags_{o}"] = r.flags
+    return _rows(cols, mixture.shape, ["dimension"] + [f"flags_{o}" for o in orders])
+
+
+def segregation_regime(lam) -> np.ndarray:
+    """The segregation regime of each thermal diffusion factor Lambda (eq. 6.3), as words:
+    ``"BNE"`` (Lambda > 0, Brazil-nut effect), ``"RBNE"`` (< 0), ``"boundary"`` (= 0) or
+    ``"undefined"`` (NaN). (:attr:`granmix.segregation_diagram.PhaseDiagram.regime` is the
+    same as +1/-1/0.)"""
+    lam = np.asarray(lam, dtype=float)
+    return np.where(np.isnan(lam), "undefined",
+                    np.where(lam > 0, "BNE", np.where(lam < 0, "RBNE", "boundary")))
+
+
+def segregation_rows(mixture: Mixture, orders: Sequence[int] = (1, 2)) -> list[dict]:
+    """Lambda (eq. 6.3) and the BNE/RBNE regime of every point of ``mixture`` for the first
+    and/or second Sonine approximation: the mixture parameters, then ``Lambda_N, regime_N``
+    per order N in ``orders`` (1 and/or 2)."""
+    from .theory.diffusion import diffusion_coefficients, evaluate_both
+
+    orders = tuple(int(o) for o in orders)
+    if not orders or any(o not in (1, 2) for o in orders) or len(set(orders)) != len(orders):
+        raise ParameterError(f"orders must be 1 and/or 2, got {orders!r}")
+    if orders == (1, 2):
+        results = dict(zip((1, 2), evaluate_both(mixture)))
+    else:
+        results = {o: diffusion_coefficients(mixture, o) for o in orders}
+    cols = dict(mixture.as_dict())
+    for o, r in results.items():
+        cols[f"Lambda_{o}"] = np.asarray(r.Lambda, dtype=float)
+        cols[f"regime_{o}"] = segregation_regime(cols[f"Lambda_{o}"])
+    return _rows(cols, mixture.shape, ["dimension"])
+
+
+def select_columns(rows: list[dict], columns: Sequence[str]) -> list[dict]:
+    """The rows restricted to the fields ``columns``, in that order (a name given twice counts
+    once). An unknown name raises :class:`granmix.ParameterError` naming the choices."""
+    names = list(dict.fromkeys(c.strip() for c in columns))
+    known = list(rows[0]) if rows else []
+    if not names or "" in names:
+        raise ParameterError(f"give a comma-separated list of column names (choose from "
+                             f"{', '.join(known)})")
+    for name in names:
+        if name not in known:
+            raise ParameterError(f"unknown column {name!r} (choose from {', '.join(known)})")
+    return [{k: r[k] for k in names} for r in rows]
