@@ -28,3 +28,10 @@ def test_diffusion_module_docstring_examples():
 
     result = doctest.testmod(diffusion)
     assert result.attempted > 0 and result.failed == 0
+
+
+def test_tables_module_docstring_examples():
+    from granmix import tables
+
+    result = doctest.testmod(tables)
+    assert result.attempted > 0 and result.failed == 0
