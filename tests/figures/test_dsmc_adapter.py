@@ -178,3 +178,38 @@ def test_a_point_that_is_not_converged_is_marked_in_the_figure_note(tmp_path):
     point = dp.measure_diffusion(req, tmp_path)
     assert not point.converged
     assert "1 NOT CONVERGED" in dp.describe_run("quick")
+
+
+def test_a_stale_point_is_reported_kept_and_not_used(tmp_path, monkeypatch):
+    """A point made under another run-length policy is never used, never deleted, and the
+    recompute it leads to is announced (a warning naming the file and the versions, and the
+    figure note)."""
+    import granmix.dsmc.policy as policy
+
+    req = _req()
+    monkeypatch.setattr(policy, "POLICY_VERSION", policy.POLICY_VERSION - 1)
+    old_key = req.key()
+    stale = tmp_path / "dsmc" / f"{old_key}.json"
+    dp.atomic_write_json(stale, {**_record(req, 1.0, 0.01), "policy_version":
+                                 policy.POLICY_VERSION, "cache_version": dp.CACHE_VERSION})
+    monkeypatch.undo()
+    assert req.key() != old_key and dp.read_cached(tmp_path, req) is None
+    [entry] = dp.stale_entries(req, tmp_path)
+    assert entry["path"] == str(stale) and entry["policy_version"] == policy.POLICY_VERSION - 1
+
+    class Simulated(Exception):
+        pass
+
+    def simulate(*args):
+        raise Simulated
+
+    monkeypatch.setattr(dp, "_simulate", simulate)
+    dp.describe_run("quick")  # reset the counters
+    with pytest.warns(RuntimeWarning, match=r"stale DSMC point kept, not used: .*policy "
+                                            rf"{policy.POLICY_VERSION - 1}.*now "
+                                            rf"{policy.POLICY_VERSION}"):
+        with pytest.raises(Simulated):  # it goes on to measure the point anew
+            dp.measure_diffusion(req, tmp_path)
+    assert stale.exists()
+    assert "1 stale stored point(s) kept, not used" in dp.describe_run("quick")
+    assert dp.stale_entries(_req(alpha_12=0.9), tmp_path) == []  # other physics: not stale

@@ -17,6 +17,9 @@ either complete or absent), with its verdict, its run length in correlation time
 estimator and the kernel version. The run itself lives in ``<cache>/dsmc/runs/<key>/``
 (plan, checkpoints, replicas), so an interrupted point resumes instead of restarting.
 
+Stale points: a stored point of the same physics and scale under another key (another
+policy or cache version) is reported, kept and not used (:func:`stale_entries`).
+
 Shipped points: the full-scale points of ``granmix reproduce`` were computed with this code
 and are shipped in ``dsmc_reference/`` under the same keys, so the default run reads them
 instead of recomputing; ``--recompute-dsmc`` runs them anew (into the cache).
@@ -29,6 +32,7 @@ import json
 import math
 import tempfile
 import time
+import warnings
 from collections import Counter
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
@@ -37,7 +41,8 @@ from ..io import atomic_write_json
 
 __all__ = ["DSMCRequest", "DSMCPoint", "SCALES", "scale_for", "measure_diffusion",
            "measure_hcs_cumulants", "describe_run", "CACHE_VERSION", "SHIPPED_DIR",
-           "use_shipped", "read_shipped", "read_cached", "ratio_series", "point_record"]
+           "use_shipped", "read_shipped", "read_cached", "ratio_series", "point_record",
+           "stale_entries"]
 
 #: bump when the meaning of a cached number or of a scale changes
 CACHE_VERSION = 2
@@ -133,9 +138,12 @@ def describe_run(scale: str) -> str:
             f"the measured correlation time (>= {MIN_BLOCKS} blocks of "
             f"{2 * WINDOW_MARGIN * WINDOW_START:g} correlation times)")
     if _sources:
-        parts = [f"{n} {k}" for k, n in sorted(_sources.items()) if k != "not converged"]
+        parts = [f"{n} {k}" for k, n in sorted(_sources.items())
+                 if k not in ("not converged", "stale")]
         if _sources["not converged"]:
             parts.append(f"{_sources['not converged']} NOT CONVERGED")
+        if _sources["stale"]:
+            parts.append(f"{_sources['stale']} stale stored point(s) kept, not used")
         text += " (points: " + ", ".join(parts) + ")"
     _sources.clear()
     return text
@@ -187,7 +195,8 @@ def point_record(req: DSMCRequest, summary: dict, wall: float) -> dict:
     D = summary["result"]["D_star"]
     rl = summary["run_length"]
     return {
-        "key": req.key(), "request": asdict(req), "value": D.value, "error": D.error,
+        "key": req.key(), "request": asdict(req), "cache_version": CACHE_VERSION,
+        "policy_version": rl["policy_version"], "value": D.value, "error": D.error,
         "blocks": D.n, "status": summary["status"], "reasons": summary["reasons"],
         "estimator": summary["result"]["estimator"],
         "estimator_description": summary["result"]["estimator_description"],
@@ -225,14 +234,63 @@ def _simulate(req: DSMCRequest, run_dir: Path) -> dict:
                            resume=True, pilot_key_value=key, write_series=False)
 
 
+def stale_entries(req: DSMCRequest, cache_dir: Path | None = None) -> list[dict]:
+    """Stored points of the same physics and scale as ``req`` under another key: made with
+    another run-length policy or cache version (in the cache and among the shipped points).
+
+    Each entry: ``path``, ``policy_version`` and ``cache_version`` it was made with (None if
+    the record predates those fields) and ``value``, ``error``. They are never deleted.
+    """
+    dirs = [SHIPPED_DIR] + ([] if cache_dir is None else [Path(cache_dir) / "dsmc"])
+    want, key = asdict(req), req.key()
+    out = []
+    for d in dirs:
+        for path in sorted(d.glob("*.json")) if d.is_dir() else []:
+            try:
+                payload = json.loads(path.read_text())
+            except (OSError, ValueError):
+                continue
+            if (isinstance(payload, dict) and payload.get("request") == want
+                    and payload.get("key") != key):
+                out.append({"path": str(path),
+                            "policy_version": payload.get("policy_version", payload.get(
+                                "run_length", {}).get("policy_version")),
+                            "cache_version": payload.get("cache_version"),
+                            "value": payload.get("value"), "error": payload.get("error")})
+    return out
+
+
+def _report_stale(req: DSMCRequest, cache_dir: Path | None) -> None:
+    from granmix.dsmc.policy import POLICY_VERSION
+
+    stale = stale_entries(req, cache_dir)
+    if not stale:
+        return
+    _sources["stale"] += len(stale)
+    for e in stale:
+        warnings.warn(
+            f"stale DSMC point kept, not used: {e['path']} ({req.kind}, d = {req.dimension}, "
+            f"mu = {req.mass_ratio:g}, alpha_12 = {req.alpha_12:g}, scale {req.scale}; made "
+            f"with run-length policy {e['policy_version']}, cache version "
+            f"{e['cache_version']}; now {POLICY_VERSION}, {CACHE_VERSION}); the point is "
+            "measured anew", RuntimeWarning, stacklevel=3)
+
+
 def measure_diffusion(req: DSMCRequest, cache_dir: Path | None = None) -> DSMCPoint:
     """D* of ``req`` with its error bar and verdict: from the cache, else from the shipped
     full-scale points (unless switched off by :func:`use_shipped`), else from a DSMC run
-    (then cached)."""
+    (then cached).
+
+    A stored point of the same physics made under another run-length policy or cache
+    version is never used and never deleted: it is reported (a RuntimeWarning naming the file
+    and the versions, and a count in :func:`describe_run`) before the point is measured
+    anew, so a changed version never triggers a recompute silently.
+    """
     hit = read_cached(cache_dir, req)
     if hit is None and _use_shipped:
         hit = read_shipped(req)
     if hit is None:
+        _report_stale(req, cache_dir)
         t0 = time.perf_counter()
         if cache_dir is None:
             with tempfile.TemporaryDirectory() as tmp:
