@@ -2,9 +2,10 @@
 
 x_1 = 0.2, sigma_1 = sigma_2, common alpha, mass ratios mu = 0.5 and 4 (the two values of the
 text's statements). Three approximations: first Sonine (eqs. 3.25-3.27), modified first Sonine
-(:mod:`granmix.modified_sonine`, ref. GFM09) and second Sonine (eqs. a28-a31); D and D_p are
-divided by their elastic values in the same approximation, D'* is shown as it is (it vanishes
-at alpha = 1 in both first Sonine approximations).
+(ref. GFM09: ``diffusion_coefficients(order=1, reference="hcs_cumulants")``, equal to
+:func:`granmix.modified_sonine.modified_first_sonine`) and second Sonine (eqs. a28-a31); D
+and D_p are divided by their elastic values in the same approximation, D'* is shown as it is
+(it vanishes at alpha = 1 in both first Sonine approximations).
 """
 
 from __future__ import annotations
@@ -12,8 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..mixture import Mixture
-from ..modified_sonine import modified_first_sonine
-from ..theory.diffusion import evaluate_both
+from ..theory.diffusion import diffusion_coefficients, evaluate_both
 from . import style
 from .base import FigureSpec, curve, put_curve
 
@@ -28,7 +28,7 @@ def compute(quick: bool, **_) -> dict:
     for mu in MASS_RATIOS:
         mix = Mixture.create(3, MOLE_FRACTION, mu, 1.0, alpha=alpha)
         first, second = evaluate_both(mix)
-        mod = modified_first_sonine(mix)
+        mod = diffusion_coefficients(mix, 1, reference="hcs_cumulants")  # modified first
         for approx, r in (("first", first), ("modified", mod), ("second", second)):
             put_curve(data, f"mu={mu:g}, {approx} Sonine", alpha=alpha,
                       D_star=r.D_star, D_ratio=r.D_star / r.D_star[-1],
