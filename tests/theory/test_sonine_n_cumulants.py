@@ -80,7 +80,7 @@ def test_cumulant_path_with_zero_cumulants_is_the_maxwellian_system(order):
     (Gram matrices, weighted brackets, sources, moment transform): same solution."""
     mix = _points(3, 3, 7)
     flat = Mixture(*(np.reshape(v, -1) for v in mix.as_dict().values()))
-    for p, state in enumerate(sonine_n._states(flat, "maxwellian")):
+    for p, state in enumerate(sonine_n._states(sonine_n.reference_hcs(flat, "maxwellian"))):
         out = []
         for ref in ("maxwellian", "hcs_cumulants"):
             s = sonine_n._point_system(flat[p], state, order, ref)
@@ -119,7 +119,7 @@ def test_the_dropped_species_two_row_holds_momentum_conservation(order):
     cumulant-linearized operators, Gram matrices and sources conserve momentum."""
     mix = Mixture(3, 0.3, 2.5, 1.4, 0.6, 0.8, 0.7)
     flat = Mixture(*(np.reshape(v, -1) for v in mix.as_dict().values()))
-    state = sonine_n._states(flat, "hcs_cumulants")[0]
+    state = sonine_n._states(sonine_n.reference_hcs(flat, "hcs_cumulants"))[0]
     s = sonine_n._point_system(mix, state, order, "hcs_cumulants")
     x, *_ = sonine_n._solve_point(s.M, s.y, s.scale, 0.3)
     u = s.P @ (x @ s.transform.T).ravel()
@@ -139,7 +139,7 @@ def test_sources_against_direct_velocity_integration(d):
     order, x1, mu = 4, 0.3, 2.0
     mix = Mixture(d, x1, mu, 1.2, 0.6, 0.7, 0.65)
     flat = Mixture(*(np.reshape(v, -1) for v in mix.as_dict().values()))
-    state = sonine_n._states(flat, "hcs_cumulants")[0]
+    state = sonine_n._states(sonine_n.reference_hcs(flat, "hcs_cumulants"))[0]
     y = sonine_n._point_system(mix, state, order, "hcs_cumulants").full_y
     h = 1e-5
     hx = hcs_with_cumulants(Mixture(d, np.array([x1 - h, x1, x1 + h]), mu, 1.2, 0.6, 0.7, 0.65))
@@ -191,7 +191,7 @@ def test_both_trial_weights_converge_to_the_same_limit():
     self-diffusion coefficients agree to O(a_2^2) although N = 1 differs by 1.5 %."""
     mix = Mixture.create(3, 0.5, 1.0, 1.0, alpha=0.5)
     flat = Mixture(*(np.reshape(v, -1) for v in mix.as_dict().values()))
-    state = sonine_n._states(flat, "hcs_cumulants")[0]
+    state = sonine_n._states(sonine_n.reference_hcs(flat, "hcs_cumulants"))[0]
 
     def d_star(order, trial_weight):
         s = sonine_n._point_system(mix, state, order, "hcs_cumulants", trial_weight=trial_weight)

@@ -87,7 +87,7 @@ class DiffusionCoefficients:
     condition : the order-N solution's condition number per point (None for the closed
         forms, which do not assemble that system).
     amplitudes : the order-N solution's Laguerre amplitudes, shape (*mixture.shape, 3, 2N-1)
-        (:class:`granmix.theory.sonine_n.SonineOrderN`); None for the closed forms, whose
+        (:func:`granmix.theory.sonine_n.sonine_solution`); None for the closed forms, whose
         amplitudes are in ``sonine``.
     """
 
@@ -340,17 +340,10 @@ def diffusion_coefficients(
 
 def _order_n(mixture: Mixture, order: int, reference: str,
              hcs: HomogeneousCoolingState | None = None) -> DiffusionCoefficients:
-    """The order-N Galerkin solution as a :class:`DiffusionCoefficients`."""
-    from .sonine_n import reference_hcs, sonine_solution
+    """The order-N Galerkin solution (:func:`granmix.theory.sonine_n.sonine_solution`)."""
+    from .sonine_n import sonine_solution
 
-    r = sonine_solution(mixture, order, reference=reference)
-    if hcs is None:
-        hcs = reference_hcs(mixture, reference)
-    return DiffusionCoefficients(
-        mixture=mixture, order=order, D_star=r.D_star, D_p_star=r.D_p_star,
-        D_prime_star=r.D_prime_star, thermal_diffusion_factor=r.thermal_diffusion_factor,
-        sonine={}, hcs=hcs, frequencies=None, flags=r.flags, reference=reference,
-        condition=r.condition, amplitudes=r.amplitudes)
+    return sonine_solution(mixture, order, reference=reference, hcs=hcs)
 
 
 #: below this x_2 the second-Sonine D_p*, D'* (proportional to x_2) are taken from the mixture

@@ -45,10 +45,11 @@ import numpy as np
 from ..mixture import Mixture
 from ..quadrature.brackets import nu_0, pair_geometry
 from ..quadrature.laguerre import pair_brackets, radial_rule, sonine_s2
+from .diffusion import DiffusionCoefficients
 from .hcs import HomogeneousCoolingState, homogeneous_cooling_state
 from .hcs_cumulants import hcs_with_cumulants
 
-__all__ = ["SonineOrderN", "sonine_solution", "reference_hcs", "MAX_CONDITION", "REFERENCES"]
+__all__ = ["sonine_solution", "reference_hcs", "MAX_CONDITION", "REFERENCES"]
 
 #: systems whose (symmetrically normalized) condition number exceeds this are refused
 MAX_CONDITION = 1e10
@@ -57,30 +58,6 @@ _S = {"A": 0.5, "B": -0.5, "C": -0.5}
 
 #: reference distributions f_i^(0) of the expansion (keyword ``reference`` of sonine_solution)
 REFERENCES = ("maxwellian", "hcs_cumulants")
-
-
-@dataclass(frozen=True)
-class SonineOrderN:
-    """Order-N Sonine solution at the points of a mixture (arrays of the mixture shape).
-
-    ``amplitudes`` has shape (*mixture.shape, 3, 2N-1): for each family (A, B, C) the unknowns
-    [w, x_1 a_{1,1..N-1}*, x_2 a_{2,1..N-1}*] in the Laguerre basis. ``condition`` is the
-    larger condition number of the two normalized diagonal blocks; ``flags`` as in
-    :data:`granmix.theory.diffusion.FLAG_MEANINGS`. ``reference``: ``"maxwellian"`` or
-    ``"hcs_cumulants"`` (the reference distributions f_i^(0) of the expansion, see
-    :func:`sonine_solution`).
-    """
-
-    mixture: Mixture
-    order: int
-    D_star: np.ndarray
-    D_p_star: np.ndarray
-    D_prime_star: np.ndarray
-    thermal_diffusion_factor: np.ndarray
-    amplitudes: np.ndarray
-    condition: np.ndarray
-    flags: np.ndarray
-    reference: str = "maxwellian"
 
 
 @dataclass(frozen=True)
@@ -96,11 +73,8 @@ class _State:
     d_a2: tuple[float, float]
 
 
-def _states(flat: Mixture, reference: str) -> list[_State]:
-    """Per-point HCS of the chosen reference: eq. (b12)-(b13) (Maxwellian, zero cumulants) or
-    the Sonine HCS with fourth cumulants (:func:`granmix.theory.hcs_cumulants.hcs_with_cumulants`),
-    both as the one :class:`~granmix.theory.hcs.HomogeneousCoolingState`."""
-    h = reference_hcs(flat, reference)
+def _states(h: HomogeneousCoolingState) -> list[_State]:
+    """Per-point data of the HCS of the reference (any shape, flattened)."""
     cols = [np.reshape(np.asarray(v, dtype=float), -1) for v in
             (h.temperature_ratio, h.zeta_star, h.d_zeta_star, h.d_gamma_1, h.d_gamma_2,
              h.a2_1, h.a2_2, h.d_a2_1, h.d_a2_2)]
@@ -368,8 +342,16 @@ def _lambda_at_the_ends(ends: Mixture, order: int, reference: str) -> np.ndarray
     return 2 * values[0] - values[1]
 
 
-def sonine_solution(mixture: Mixture, order: int, *, reference: str = "maxwellian") -> SonineOrderN:
+def sonine_solution(mixture: Mixture, order: int, *, reference: str = "maxwellian",
+                    hcs: HomogeneousCoolingState | None = None) -> DiffusionCoefficients:
     r"""D*, D_p*, D'* and Lambda in the N-th Sonine approximation (quadrature-assembled).
+
+    The order-N method behind :func:`granmix.diffusion_coefficients` (use that): the same
+    result type, :class:`~granmix.theory.diffusion.DiffusionCoefficients`, with
+    ``amplitudes`` of shape (*mixture.shape, 3, 2N-1) (for each family A, B, C the unknowns
+    [w, x_1 a_{1,1..N-1}*, x_2 a_{2,1..N-1}*] in the Laguerre basis), ``condition`` (the
+    larger condition number of the two normalized diagonal blocks), ``hcs`` (the HCS of the
+    reference; ``hcs``, if given, is used instead of solving it) and no ``frequencies``.
 
     Evaluated point by point (each point: 4 pair-bracket matrices by exact quadrature and one
     block-triangular solve). Points are flagged like the closed forms
@@ -400,7 +382,9 @@ def sonine_solution(mixture: Mixture, order: int, *, reference: str = "maxwellia
                          f"got {reference!r}")
     shape = mixture.shape
     flat = Mixture(*(np.reshape(v, -1) for v in mixture.as_dict().values()))
-    states = _states(flat, reference)
+    if hcs is None:
+        hcs = reference_hcs(mixture, reference)
+    states = _states(hcs)
     n = flat.size
     n_f = 2 * order - 1
     amps = np.full((n, 3, n_f), np.nan)
@@ -431,6 +415,8 @@ def sonine_solution(mixture: Mixture, order: int, *, reference: str = "maxwellia
         warnings.warn(f"{int(np.count_nonzero(flags))} point(s) flagged at Sonine order {order}"
                       f"{ref} (see FLAG_MEANINGS); affected coefficients are NaN", RuntimeWarning,
                       stacklevel=2)
-    return SonineOrderN(mixture, int(order), D.reshape(shape), Dp.reshape(shape),
-                        Dq.reshape(shape), lam.reshape(shape), amps.reshape(shape + (3, n_f)),
-                        cond.reshape(shape), flags.reshape(shape), reference)
+    return DiffusionCoefficients(
+        mixture=mixture, order=int(order), D_star=D.reshape(shape), D_p_star=Dp.reshape(shape),
+        D_prime_star=Dq.reshape(shape), thermal_diffusion_factor=lam.reshape(shape), sonine={},
+        hcs=hcs, frequencies=None, flags=flags.reshape(shape), reference=reference,
+        condition=cond.reshape(shape), amplitudes=amps.reshape(shape + (3, n_f)))
