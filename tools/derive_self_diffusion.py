@@ -12,7 +12,7 @@ c = pi^{d/2-1}/Gamma(d/2) cancels. Run:  python tools/derive_self_diffusion.py
 
 import sympy as sp
 
-from granmix.theory.collision import auxiliary_polynomials, SpeciesView
+from granmix.theory.collision import SpeciesView, auxiliary_polynomials
 
 a, d = sp.symbols("alpha d", positive=True)
 half = sp.Rational(1, 2)

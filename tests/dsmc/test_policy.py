@@ -118,3 +118,23 @@ def test_any_override_is_planned_or_refused_naming_the_parameter(
     assert cfg.samples_per_block * cfg.sample_interval == pytest.approx(cfg.block_length)
     for name in ("block_length", "transient", "sample_interval", "blocks"):
         assert plan.choices[name]["source"] == ("policy" if kw[name] is None else "user")
+
+
+def test_a_sample_interval_longer_than_the_block_gives_one_sampled_block():
+    """dt >> L: the block becomes 4 samples of dt (it was L = 0 and a ZeroDivisionError)."""
+    plan = policy.plan_run(SELF, "mixture", (0, 1), particles=500, pilot=FIXED_PILOT,
+                           sample_interval=1e4)
+    assert plan.config.block_length == pytest.approx(4e4)
+    assert plan.config.samples_per_block == 4
+
+
+@pytest.mark.parametrize("kw, name", [(dict(sample_interval=1e12), "sample_interval"),
+                                      (dict(block_length=1e13), "block_length"),
+                                      (dict(blocks=10**9), "blocks"),
+                                      (dict(transient=1e12), "transient")])
+def test_a_run_beyond_the_collision_limit_is_refused_before_it_starts(kw, name):
+    with pytest.raises(ParameterError, match=rf"^{name}: this run would need about .* "
+                                             r"collisions .* above the limit of 1e\+12"):
+        policy.plan_run(SELF, "mixture", (0, 1), particles=500, pilot=FIXED_PILOT, **kw)
+    plan = policy.plan_run(SELF, "mixture", (0, 1), particles=500, pilot=FIXED_PILOT)
+    assert 0 < plan.choices["collisions_estimate"] < 1e9

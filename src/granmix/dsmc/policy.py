@@ -80,6 +80,10 @@ MAX_SAMPLES = 800
 MAX_PILOT_TIME = 20_000.0
 #: time="real": zeta* L above this cannot be run in double precision (run.REAL_TIME_FLOOR)
 MAX_REAL_TIME_COOLING = 400.0
+#: no plan may need more collisions than this (all replicas): ~4 days at COLLISION_RATE, the
+#: kernel's rate on 2 cores (docs/dsmc.md, benchmark); a larger one is refused, never started
+MAX_COLLISIONS = 1e12
+COLLISION_RATE = 3e6
 
 
 def relaxation_time(s: np.ndarray, y: np.ndarray) -> float | None:
@@ -305,8 +309,8 @@ def plan_run(mixture: Mixture, scheme: str, tagged: Sequence[int] | None, *, par
         L, src = max(HCS_MIN_BLOCK_LENGTH, HCS_BLOCK_RELAXATIONS * tau_r), "policy"
     if sample_interval is not None:
         dt, dt_src = float(sample_interval), "user"
-        if src == "policy":
-            L = 4 * dt * math.ceil(L / (4 * dt) - 1e-9)
+        if src == "policy":  # whole multiples of 4 samples, at least one (dt >> L: L = 4 dt)
+            L = 4 * dt * max(1, math.ceil(L / (4 * dt) - 1e-9))
     elif src == "user":
         K = max(4, 4 * math.ceil(L / (4 * SAMPLE_INTERVAL) - 1e-9))
         if K > MAX_SAMPLES:
@@ -359,6 +363,26 @@ def plan_run(mixture: Mixture, scheme: str, tagged: Sequence[int] | None, *, par
                 f"(zeta* = {pilot.zeta_star:.3g}), beyond double precision (zeta* L must stay "
                 f"below {MAX_REAL_TIME_COOLING:g}); use --block-length below "
                 f"{MAX_REAL_TIME_COOLING / pilot.zeta_star:.3g} or the scaled time")
+    nu = nominal_collision_frequency(mixture, scheme)
+    work = 0.5 * float(np.sum(counts * nu)) * (s_tr + nb * L) * replicas
+    choices["collisions_estimate"] = work
+    if not work <= MAX_COLLISIONS:
+        # name the user's value that made the run this long (the policy's own are bounded)
+        if transient is not None and s_tr >= nb * L:
+            name = "transient"
+        elif block_length is not None or (sample_interval is not None and nb == 1):
+            name = "block_length" if block_length is not None else "sample_interval"
+        elif blocks is not None or collisions_per_particle is not None:
+            name = "blocks" if blocks is not None else "collisions_per_particle"
+        elif sample_interval is not None:
+            name = "sample_interval"
+        else:
+            name = "particles"
+        raise ParameterError(
+            f"{name}: this run would need about {work:.2g} collisions "
+            f"({work / COLLISION_RATE / 86400:.3g} days at {COLLISION_RATE:.0e} collisions/s), "
+            f"above the limit of {MAX_COLLISIONS:.0e}: shorten --block-length, "
+            "--sample-interval, --blocks or --transient, or use fewer --particles or --replicas")
     config = RunConfig(mixture, scheme=scheme, particles=particles, transient=tr, blocks=nb,
                        block_length=L, sample_interval=dt, seed=seed, time=time)
     return Plan(config=config, pilot=pilot, choices=choices)
