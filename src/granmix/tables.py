@@ -29,7 +29,7 @@ import numpy as np
 
 from .mixture import Mixture, ParameterError
 
-__all__ = ["MIXTURE_FIELDS", "coefficient_rows", "segregation_regime", "segregation_rows",
+__all__ = ["MIXTURE_FIELDS", "coefficient_rows", "regime_labels", "segregation_rows",
            "select_columns"]
 
 #: the mixture parameters, first fields of every row (names of :meth:`Mixture.as_dict`)
@@ -90,8 +90,9 @@ def coefficient_rows(mixture: Mixture, orders: Sequence[int] = (1, 2), *,
     return _rows(cols, mixture.shape, ["dimension"] + [f"flags_{o}" for o in orders])
 
 
-def segregation_regime(lam) -> np.ndarray:
-    """The segregation regime of each thermal diffusion factor Lambda (eq. 6.3), as words:
+def regime_labels(lam) -> np.ndarray:
+    """The segregation regime of each thermal diffusion factor Lambda (eq. 6.3), as words
+    (:func:`granmix.segregation_regime` gives it as +1/-1/0 from a mixture):
     ``"BNE"`` (Lambda > 0, Brazil-nut effect), ``"RBNE"`` (< 0), ``"boundary"`` (= 0) or
     ``"undefined"`` (NaN). (:attr:`granmix.segregation_diagram.PhaseDiagram.regime` is the
     same as +1/-1/0.)"""
@@ -116,7 +117,7 @@ def segregation_rows(mixture: Mixture, orders: Sequence[int] = (1, 2)) -> list[d
     cols = dict(mixture.as_dict())
     for o, r in results.items():
         cols[f"Lambda_{o}"] = np.asarray(r.Lambda, dtype=float)
-        cols[f"regime_{o}"] = segregation_regime(cols[f"Lambda_{o}"])
+        cols[f"regime_{o}"] = regime_labels(cols[f"Lambda_{o}"])
     return _rows(cols, mixture.shape, ["dimension"])
 
 

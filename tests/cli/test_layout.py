@@ -182,14 +182,14 @@ def test_coefficient_rows_are_the_printed_rows(capsys):
 
 
 def test_segregation_rows_and_regime(capsys):
-    from granmix.tables import segregation_regime, segregation_rows
+    from granmix.tables import regime_labels, segregation_rows
 
     assert main(["segregation", "--mass-ratio", "0.5:2:4", "--alpha", "0.9", "--format",
                  "json"]) == 0
     printed = json.loads(capsys.readouterr().out)["rows"]
     rows = segregation_rows(Mixture.create(3, 0.5, np.linspace(0.5, 2, 4), alpha=0.9))
     assert printed == json.loads(json.dumps(rows, default=lambda v: v.item()))
-    assert list(segregation_regime([0.1, -0.1, 0.0, np.nan])) == ["BNE", "RBNE", "boundary",
+    assert list(regime_labels([0.1, -0.1, 0.0, np.nan])) == ["BNE", "RBNE", "boundary",
                                                                    "undefined"]
 
 
