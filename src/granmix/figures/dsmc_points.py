@@ -42,7 +42,7 @@ from ..io import atomic_write_json
 __all__ = ["DSMCRequest", "DSMCPoint", "SCALES", "scale_for", "measure_diffusion",
            "measure_hcs_cumulants", "describe_run", "CACHE_VERSION", "SHIPPED_DIR",
            "use_shipped", "read_shipped", "read_cached", "ratio_series", "point_record",
-           "stale_entries"]
+           "stale_entries", "cache_key"]
 
 #: bump when the meaning of a cached number or of a scale changes
 CACHE_VERSION = 2
@@ -63,6 +63,16 @@ SCALES = {
 def scale_for(quick: bool) -> str:
     """The scale of ``granmix reproduce --quick`` (``"quick"``) or of the full run (``"full"``)."""
     return "quick" if quick else "full"
+
+
+def cache_key(physics: dict) -> str:
+    """The one key of a stored DSMC measurement (cache file, run folder, shipped point): a hash
+    of what was measured and of the versions of this cache and of the run-length policy."""
+    from granmix.dsmc.policy import POLICY_VERSION
+
+    text = json.dumps({"cache": CACHE_VERSION, "policy": POLICY_VERSION, **physics},
+                      sort_keys=True)
+    return hashlib.sha256(text.encode()).hexdigest()[:20]
 
 
 @dataclass(frozen=True)
@@ -90,11 +100,7 @@ class DSMCRequest:
             raise ValueError(f"scale must be one of {tuple(SCALES)}, got {self.scale!r}")
 
     def key(self) -> str:
-        from granmix.dsmc.policy import POLICY_VERSION
-
-        text = json.dumps({"cache": CACHE_VERSION, "policy": POLICY_VERSION, **asdict(self)},
-                          sort_keys=True)
-        return hashlib.sha256(text.encode()).hexdigest()[:20]
+        return cache_key(asdict(self))
 
     @property
     def command(self) -> str:
@@ -333,14 +339,11 @@ def measure_hcs_cumulants(mixture, particles: int, replicas: int = 2,
 
     Used to check :func:`granmix.theory.hcs_cumulants.hcs_with_cumulants` (issue 4, item 3).
     """
-    from granmix.dsmc.policy import POLICY_VERSION
     from granmix.dsmc.study import plan_measurement, run_measurement
 
     params = {k: float(v) for k, v in mixture.as_dict().items()}
-    key_src = json.dumps({"v": CACHE_VERSION, "policy": POLICY_VERSION, "hcs": params,
-                          "particles": particles, "replicas": replicas, "seed": seed},
-                         sort_keys=True)
-    key = "hcs_" + hashlib.sha256(key_src.encode()).hexdigest()[:20]
+    key = "hcs_" + cache_key({"hcs": params, "particles": particles, "replicas": replicas,
+                              "seed": seed})
     path = None if cache_dir is None else Path(cache_dir) / "dsmc" / f"{key}.json"
     if path is not None and path.exists():
         try:
