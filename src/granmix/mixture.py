@@ -21,7 +21,8 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["Mixture", "ParameterError", "check_range", "check_dimension",
+__all__ = ["Mixture", "ParameterError", "check_range", "check_dimension", "range_text",
+           "format_value",
            "collision_frequency_nu_0", "partial_temperatures"]
 
 
@@ -40,14 +41,13 @@ def check_range(
 ) -> np.ndarray:
     """Return ``value`` as a float array, or raise :class:`ParameterError` naming ``name``.
 
-    The error message states the allowed range, e.g. ``alpha_12 must lie in (0, 1]``, and the
-    first offending value.
+    Allowed are finite numbers between ``low`` and ``high`` (None: no bound), each end open or
+    closed. The error message states that interval, e.g. ``alpha_12 must be a finite number in
+    (0, 1], got 1.5``, and is true of the value it rejects: an end without a bound is written
+    open (``(0, inf)``, since inf and nan are never allowed) and the rejected value is written
+    with as many digits as it takes to tell it from the bound (``got 1.0000000000000002``).
     """
-    lo_b = "(" if low_open else "["
-    hi_b = ")" if high_open else "]"
-    lo = "-inf" if low is None else _fmt(low)
-    hi = "inf" if high is None else _fmt(high)
-    rng = f"{lo_b}{lo}, {hi}{hi_b}"
+    rng = range_text(low, high, low_open=low_open, high_open=high_open)
     if isinstance(value, (str, bytes)) or value is None:
         raise ParameterError(f"{name} must be a real number in {rng}, got {value!r}")
     try:
@@ -56,20 +56,38 @@ def check_range(
         raise ParameterError(f"{name} must be a real number in {rng}, got {value!r}") from None
     if np.iscomplexobj(np.asarray(value)):
         raise ParameterError(f"{name} must be real, got a complex value")
-    bad = ~np.isfinite(arr)
-    if low is not None:
-        bad |= (arr <= low) if low_open else (arr < low)
-    if high is not None:
-        bad |= (arr >= high) if high_open else (arr > high)
+    with np.errstate(invalid="ignore"):
+        bad = ~np.isfinite(arr)
+        if low is not None:
+            bad |= (arr <= low) if low_open else (arr < low)
+        if high is not None:
+            bad |= (arr >= high) if high_open else (arr > high)
     if np.any(bad):
         first = float(arr[bad].flat[0]) if arr.ndim else float(arr)
         where = "" if arr.ndim == 0 else f" ({int(bad.sum())} of {arr.size} values out of range)"
-        raise ParameterError(f"{name} must be a finite number in {rng}, got {first:g}{where}")
+        raise ParameterError(
+            f"{name} must be a finite number in {rng}, got {format_value(first)}{where}")
     return arr
 
 
+def range_text(low: float | None, high: float | None, *, low_open: bool = False,
+               high_open: bool = False) -> str:
+    """The interval of finite numbers from ``low`` to ``high`` as text: ``(0, 1]``,
+    ``(0, inf)``, ``(-inf, 2)``; a missing bound is an open end at -inf or inf."""
+    lo = "(-inf" if low is None else ("(" if low_open else "[") + _fmt(low)
+    hi = "inf)" if high is None else _fmt(high) + (")" if high_open else "]")
+    return f"{lo}, {hi}"
+
+
+def format_value(x: float) -> str:
+    """``x`` in 6 significant digits (``%g``) where that reads back as ``x``, else in the
+    shortest form that does (so 1 + 2^-52 is not printed as 1)."""
+    short = f"{x:g}"
+    return short if x != x or float(short) == x else repr(float(x))
+
+
 def _fmt(x: float) -> str:
-    return f"{x:g}"
+    return format_value(float(x))
 
 
 def check_dimension(value: Any) -> np.ndarray:
