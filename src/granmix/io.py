@@ -1,33 +1,120 @@
-"""Small I/O helpers shared by the commands: atomic writes of text, JSON and NPZ files."""
+"""Small I/O helpers shared by the commands: atomic writes of text, JSON and NPZ files.
+
+Every write goes to a temporary file in the target's folder and is moved over the target with
+``os.replace``, so a reader sees the old file or the new one, never half a file (an
+interrupted or failed write, e.g. a full disk, removes the temporary file and leaves the old
+file as it was). Missing parent folders are created.
+
+File modes: a new file gets the mode an ordinary ``open()`` gives it, ``0o666 & ~umask``
+(``-rw-r--r--`` under the usual umask 022); a file that already exists keeps its mode. (The
+temporary file of ``tempfile.mkstemp`` is 0600; it is changed before the rename.)
+
+A target that exists and is not a regular file (a terminal, a pipe, ``/dev/null``,
+``/dev/full``) is written in place, since replacing it would put a regular file where the
+device was. Every ``OSError`` of a write comes out as :class:`WriteError` naming the target
+path (not the temporary file) and the reason.
+"""
 
 from __future__ import annotations
 
 import json
 import os
+import stat
 import tempfile
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-__all__ = ["atomic_write_text", "atomic_write_json", "atomic_write_npz", "to_jsonable"]
+__all__ = ["atomic_write_text", "atomic_write_json", "atomic_write_npz", "to_jsonable",
+           "WriteError", "file_mode", "make_folder"]
+
+
+class WriteError(OSError):
+    """A file could not be written: ``filename`` is the target, ``strerror`` the reason
+    (``errno`` that of the underlying error)."""
+
+    def __str__(self) -> str:
+        return f"cannot write {self.filename}: {self.strerror}"
+
+
+def _umask() -> int:
+    """The process umask, read without changing it where Linux allows (/proc/self/status),
+    else by setting and restoring it once."""
+    try:
+        with open("/proc/self/status", encoding="ascii") as fh:
+            for line in fh:
+                if line.startswith("Umask:"):
+                    return int(line.split()[1], 8)
+    except (OSError, ValueError, IndexError):
+        pass
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
+
+
+def file_mode() -> int:
+    """The mode of a file created now by ``open(path, "w")``: ``0o666 & ~umask``."""
+    return 0o666 & ~_umask()
+
+
+def _error(exc: OSError, path: Path, detail: str = "") -> WriteError:
+    reason = exc.strerror or str(exc) or type(exc).__name__
+    return WriteError(exc.errno, reason + detail, str(path))
+
+
+def make_folder(path: str | os.PathLike) -> Path:
+    """Create the folder ``path`` and its parents (if missing); :class:`WriteError` if not
+    possible (read-only or missing parent, permission, a file in the way)."""
+    path = Path(path)
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        where = exc.filename if exc.filename is not None else path
+        raise _error(exc, path, f" (cannot create the folder {os.fsdecode(where)})") from exc
+    return path
 
 
 def _atomic(path: str | os.PathLike, write) -> Path:
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
     try:
+        st = os.stat(path)
+    except FileNotFoundError:
+        st = None
+    except OSError as exc:
+        raise _error(exc, path) from exc
+    if st is not None and stat.S_ISDIR(st.st_mode):
+        raise WriteError(21, "it is a directory", str(path))
+    if st is not None and not stat.S_ISREG(st.st_mode):
+        try:  # a device or pipe: write in place, never replace it by a regular file
+            with open(path, "wb") as fh:
+                write(fh)
+                fh.flush()
+        except OSError as exc:
+            raise _error(exc, path) from exc
+        return path
+    try:
+        make_folder(path.parent)
+    except WriteError as exc:
+        raise WriteError(exc.errno, exc.strerror, str(path)) from exc
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    except OSError as exc:
+        raise _error(exc, path) from exc
+    try:
+        os.fchmod(fd, stat.S_IMODE(st.st_mode) if st is not None else file_mode())
         with os.fdopen(fd, "wb") as fh:
             write(fh)
             fh.flush()
             os.fsync(fh.fileno())
         os.replace(tmp, path)
-    except BaseException:
+    except BaseException as exc:
         try:
             os.unlink(tmp)
         except FileNotFoundError:
             pass
+        if isinstance(exc, OSError) and not isinstance(exc, WriteError):
+            raise _error(exc, path) from exc
         raise
     return path
 
