@@ -26,8 +26,8 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["atomic_write_text", "atomic_write_json", "atomic_write_npz", "to_jsonable",
-           "WriteError", "file_mode", "make_folder"]
+__all__ = ["atomic_write_text", "atomic_write_json", "atomic_write_npz", "atomic_write_stream",
+           "to_jsonable", "WriteError", "file_mode", "make_folder"]
 
 
 class WriteError(OSError):
@@ -122,6 +122,22 @@ def _atomic(path: str | os.PathLike, write) -> Path:
 def atomic_write_text(path: str | os.PathLike, text: str) -> Path:
     """Write ``text`` to ``path`` via a temporary file and ``os.replace`` (never half-written)."""
     return _atomic(path, lambda fh: fh.write(text.encode("utf-8")))
+
+
+def atomic_write_stream(path: str | os.PathLike, writer) -> Path:
+    """Atomically write the text that ``writer(stream)`` writes to a text stream, as it comes
+    (constant memory for output of any length; UTF-8, newlines as written)."""
+    import io as _io
+
+    def write(fh):
+        text = _io.TextIOWrapper(fh, encoding="utf-8", newline="")
+        try:
+            writer(text)
+            text.flush()
+        finally:
+            text.detach()  # leave the binary file to _atomic (fsync, close)
+
+    return _atomic(path, write)
 
 
 def atomic_write_json(path: str | os.PathLike, data: Any) -> Path:
