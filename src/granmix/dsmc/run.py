@@ -556,14 +556,48 @@ def _save_checkpoint(path: str, sysm: _System, meta: dict, series: dict[str, lis
 
 
 def _load_checkpoint(path: str, config: RunConfig, replica: int):
-    with np.load(path, allow_pickle=False) as z:
-        meta = json.loads(str(z["meta"]))
-        arrays = {k: z[k] for k in z.files if k != "meta"}
-    if meta.get("fingerprint") != config.fingerprint() or meta.get("replica") != replica:
+    """``(meta, arrays)`` of the checkpoint at ``path``, or None when the file is corrupt
+    (not a complete checkpoint: damaged zip or JSON, missing fields, shapes that do not fit
+    ``config``); the replica then starts again from the beginning, which gives the same
+    result (a replica is a pure function of its configuration). A sound checkpoint of another
+    run raises ParameterError."""
+    try:
+        with np.load(path, allow_pickle=False) as z:
+            meta = json.loads(str(z["meta"]))
+            arrays = {k: z[k] for k in z.files if k != "meta"}
+        fingerprint, ckpt_replica = meta.get("fingerprint"), meta.get("replica")
+    except Exception:  # any damage: zip, JSON, a field that is not there
+        return None
+    if fingerprint != config.fingerprint() or ckpt_replica != replica:
         raise ParameterError(
             f"checkpoint {path} belongs to a different run (configuration or replica differs); "
             "remove it or run without --resume")
-    return meta, arrays
+    return (meta, arrays) if _checkpoint_ok(meta, arrays, config) else None
+
+
+def _checkpoint_ok(meta: dict, arrays: dict[str, np.ndarray], config: RunConfig) -> bool:
+    """Whether a checkpoint's fields are all there and shaped as ``config`` makes them."""
+    try:
+        block = meta["block"]
+        if (isinstance(block, bool) or not isinstance(block, int)
+                or not 0 <= block <= int(config.blocks)):
+            return False
+        if len(meta["rng_state"]) != 4 or len(meta["counts"]) != 2:
+            return False
+        float(meta["s"])
+        n = sum(species_counts(config.mixture, config.scheme, int(config.particles)))
+        d = int(config.mixture.dimension)
+        if set(arrays) != {"velocities", *_SERIES}:
+            return False
+        if arrays["velocities"].shape != (n, d) or arrays["velocities"].dtype.kind != "f":
+            return False
+        ks = int(config.samples_per_block)
+        for k in _BLOCK_SERIES:
+            if arrays[k].shape[:2] != ((block, ks) if block else (0,)):
+                return False
+        return arrays["vacf0"].shape[:1] == (block,)
+    except (KeyError, TypeError, ValueError, IndexError):
+        return False
 
 
 _SERIES = ("msd", "gk", "vacf", "vacf0", "temperature", "a2", "log_temperature", "time",
@@ -587,8 +621,10 @@ def run_replica(config: RunConfig, replica: int = 0, checkpoint: str | None = No
     total = config.blocks + 1
     series: dict[str, list] = {k: [] for k in _SERIES}
     meta = {"fingerprint": config.fingerprint(), "replica": replica, "block": -1}
-    if resume and checkpoint and os.path.exists(checkpoint):
-        meta, arrays = _load_checkpoint(checkpoint, config, replica)
+    stored = (_load_checkpoint(checkpoint, config, replica)
+              if resume and checkpoint and os.path.exists(checkpoint) else None)
+    if stored is not None:
+        meta, arrays = stored
         sysm.rng_state[:] = np.array(meta["rng_state"], dtype=np.uint64)
         sysm.P[:, :sysm.d] = arrays["velocities"]
         sysm.clock[K.S] = meta["s"]

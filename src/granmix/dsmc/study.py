@@ -25,7 +25,7 @@ from pathlib import Path
 import numpy as np
 
 from .. import __version__
-from ..io import atomic_write_json, atomic_write_npz
+from ..io import atomic_write_json, atomic_write_npz, make_folder
 from ..mixture import Mixture, ParameterError
 from . import _kernels as K
 from . import measure
@@ -37,7 +37,7 @@ from .reference import (
     theory_values,
     van_noije_ernst_a2,
 )
-from .run import ReplicaResult, RunConfig
+from .run import _ARRAY_FIELDS, ReplicaResult, RunConfig
 
 __all__ = ["COMMANDS", "ESTIMATORS", "command_mixture", "plan_measurement", "run_measurement",
            "summarize", "pilot_key", "read_pilot", "load_replica"]
@@ -91,12 +91,15 @@ def pilot_key(command: str, mixture: Mixture, particles: int, seed: int,
 
 
 def read_pilot(path: Path, key: str) -> Pilot | None:
-    """The pilot stored in ``plan.json`` at ``path`` if it has ``key`` (else None)."""
+    """The pilot stored in ``plan.json`` at ``path`` if it has ``key``, else None: also when
+    the file is missing, unreadable or corrupt (then the pilot is run again and the file
+    rewritten; a damaged file is never used)."""
     try:
-        payload = json.loads(Path(path).read_text())
-        if payload.get("pilot_key") == key and payload.get("pilot"):
+        payload = json.loads(Path(path).read_text(encoding="utf-8"))
+        if (isinstance(payload, dict) and payload.get("pilot_key") == key
+                and isinstance(payload.get("pilot"), dict)):
             return Pilot.from_dict(payload["pilot"])
-    except (OSError, ValueError, TypeError):
+    except (OSError, ValueError, TypeError, KeyError, AttributeError):
         pass
     return None
 
@@ -119,22 +122,37 @@ def _save_replica(path: Path, res: ReplicaResult) -> None:
 
 def load_replica(path: Path, config: RunConfig) -> ReplicaResult | None:
     """A finished replica written by :func:`run_measurement`, or None if the file is missing,
-    unreadable or belongs to another configuration (fingerprint)."""
+    unreadable, corrupt (not a complete NPZ of the expected arrays and shapes) or belongs to
+    another configuration (fingerprint): the replica is then run again."""
     try:
         with np.load(path, allow_pickle=False) as z:
             meta = json.loads(str(z["meta"]))
             arrays = {k: z[k] for k in z.files if k != "meta"}
-    except (OSError, ValueError, KeyError):
-        return None  # unreadable: run the replica again
-    if meta["config"] != json.loads(json.dumps(config.as_dict())):
+        if meta["config"] != json.loads(json.dumps(config.as_dict())):
+            return None
+        if not _replica_arrays_ok(arrays, config):
+            return None
+        return ReplicaResult(config=meta["config"], replica=int(meta["replica"]),
+                             species_counts=tuple(int(c) for c in meta["species_counts"]),
+                             collisions=int(meta["collisions"]),
+                             candidates=int(meta["candidates"]),
+                             reduced_time=float(meta["reduced_time"]), **arrays)
+    except Exception:  # any damage (zip, JSON, fields, types): run the replica again
         return None
-    try:
-        return ReplicaResult(config=meta["config"], replica=meta["replica"],
-                             species_counts=tuple(meta["species_counts"]),
-                             collisions=meta["collisions"], candidates=meta["candidates"],
-                             reduced_time=meta["reduced_time"], **arrays)
-    except TypeError:  # written by another version
-        return None
+
+
+def _replica_arrays_ok(arrays: dict[str, np.ndarray], config: RunConfig) -> bool:
+    """Whether the arrays of a stored replica are complete and shaped as ``config`` makes
+    them (blocks x samples per block for the block series)."""
+    if set(arrays) != set(_ARRAY_FIELDS):
+        return False
+    if any(a.dtype.kind not in "fiu" for a in arrays.values()):
+        return False
+    nb, ks = int(config.blocks), int(config.samples_per_block)
+    if arrays["sample_s"].shape != (ks,):
+        return False
+    return all(arrays[k].shape[:2] == (nb, ks) for k in ("msd", "gk", "vacf", "temperature",
+                                                          "a2", "log_temperature", "time"))
 
 
 def summarize(command: str, plan: Plan, results: list[ReplicaResult]) -> dict:
@@ -221,8 +239,8 @@ def run_measurement(command: str, plan: Plan, *, replicas: int = 2, out: str | P
         raise ParameterError(f"replicas must be an integer >= 1, got {replicas!r}")
     config = plan.config
     out = Path(out)
-    (out / "checkpoints").mkdir(parents=True, exist_ok=True)
-    (out / "replicas").mkdir(parents=True, exist_ok=True)
+    make_folder(out / "checkpoints")
+    make_folder(out / "replicas")
     atomic_write_json(out / "plan.json", {
         "pilot_key": pilot_key_value, "command": command, **plan.as_dict(), "config": config})
     fp = config.fingerprint()
