@@ -140,6 +140,11 @@ def atomic_write_stream(path: str | os.PathLike, writer) -> Path:
     return _atomic(path, write)
 
 
+def atomic_write_bytes(path: str | os.PathLike, data: bytes) -> Path:
+    """Write ``data`` to ``path`` via a temporary file and ``os.replace``."""
+    return _atomic(path, lambda fh: fh.write(data))
+
+
 def atomic_write_json(path: str | os.PathLike, data: Any) -> Path:
     """Atomically write ``data`` as indented JSON (NaN written as null)."""
     return atomic_write_text(path, json.dumps(to_jsonable(data), indent=2) + "\n")

@@ -10,11 +10,16 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-__all__ = ["FigureSpec", "put_curve", "curve", "curve_names", "status"]
+from ..io import atomic_write_bytes
+from ..mixture import ParameterError
+
+__all__ = ["FigureSpec", "put_curve", "curve", "curve_names", "status", "save_figure",
+           "image_format"]
 
 
 @dataclass(frozen=True)
@@ -70,3 +75,29 @@ def curve_names(data: dict) -> list[str]:
 def status(data: dict, key: str, default: str = "") -> str:
     v = data.get(key)
     return default if v is None else str(np.asarray(v).item())
+
+
+def image_format(path) -> str:
+    """The matplotlib format of the image file ``path`` from its suffix (``png`` if none);
+    :class:`ParameterError` naming the path for a suffix matplotlib cannot write."""
+    from matplotlib.backend_bases import FigureCanvasBase
+
+    path = Path(path)
+    fmt = path.suffix[1:].lower() or "png"
+    supported = FigureCanvasBase.get_supported_filetypes()
+    if fmt not in supported:
+        raise ParameterError(f"cannot write {path}: unknown image format {fmt!r} (use one of "
+                             f"{', '.join('.' + k for k in sorted(supported))})")
+    return fmt
+
+
+def save_figure(fig, path) -> Path:
+    """Write the matplotlib figure ``fig`` to ``path`` atomically (never half an image), in
+    the format of its suffix (:func:`image_format`); the file gets the mode of an ordinary
+    new file (:mod:`granmix.io`)."""
+    import io
+
+    fmt = image_format(path)
+    buf = io.BytesIO()
+    fig.savefig(buf, format=fmt)
+    return atomic_write_bytes(path, buf.getvalue())

@@ -12,13 +12,15 @@ points marked, and writes its boundary data (``granmix segregation --phase-diagr
 from __future__ import annotations
 
 import csv
+import io
 from pathlib import Path
 
 import numpy as np
 
+from ..io import atomic_write_text
 from ..segregation_diagram import phase_diagram
 from . import style
-from .base import FigureSpec, curve, put_curve
+from .base import FigureSpec, curve, image_format, put_curve, save_figure
 
 DIAMETER_RANGE = (1.0, 5.0)
 MASS_RANGE = (0.02, 10.0)
@@ -151,15 +153,14 @@ def plot_phase_diagram(diagrams: dict, points=None):
 def write_phase_boundaries(diagrams: dict, path) -> Path:
     """Write the boundary points of ``diagrams`` ({order: PhaseDiagram}) to the CSV file
     ``path``: columns order, piece, diameter_ratio, mass_ratio (full precision)."""
-    path = Path(path)
-    with path.open("w", newline="") as fh:
-        w = csv.writer(fh)
-        w.writerow(["order", "piece", "diameter_ratio", "mass_ratio"])
-        for o, dg in diagrams.items():
-            for k, pts in enumerate(dg.boundaries):
-                for x, y in pts:
-                    w.writerow([o, k, repr(float(x)), repr(float(y))])
-    return path
+    fh = io.StringIO(newline="")
+    w = csv.writer(fh)
+    w.writerow(["order", "piece", "diameter_ratio", "mass_ratio"])
+    for o, dg in diagrams.items():
+        for k, pts in enumerate(dg.boundaries):
+            for x, y in pts:
+                w.writerow([o, k, repr(float(x)), repr(float(y))])
+    return atomic_write_text(path, fh.getvalue())
 
 
 def write_phase_diagram(png, *, dimension: int, mole_fraction: float, alpha_11: float,
@@ -172,6 +173,7 @@ def write_phase_diagram(png, *, dimension: int, mole_fraction: float, alpha_11: 
     with suffix .csv (:func:`write_phase_boundaries`). Returns (image path, CSV path)."""
     import matplotlib.pyplot as plt
 
+    image_format(png)  # an unknown suffix is refused before the computation
     diagrams = phase_diagram(dimension=dimension, orders=orders,
                              diameter_ratio_range=diameter_ratio_range,
                              mass_ratio_range=mass_ratio_range, resolution=resolution,
@@ -180,9 +182,10 @@ def write_phase_diagram(png, *, dimension: int, mole_fraction: float, alpha_11: 
     png = Path(png)
     with plt.rc_context(style.RC):
         fig = plot_phase_diagram(diagrams, points)
-        png.parent.mkdir(parents=True, exist_ok=True)
-        fig.savefig(png)
-        plt.close(fig)
+        try:
+            save_figure(fig, png)
+        finally:
+            plt.close(fig)
     return png, write_phase_boundaries(diagrams, png.with_suffix(".csv"))
 
 

@@ -10,6 +10,8 @@ import html
 import time
 from pathlib import Path
 
+from ..io import atomic_write_text
+
 __all__ = ["write_report"]
 
 _CSS = """
@@ -62,5 +64,4 @@ def write_report(out_dir, specs, headline_rows, *, notes=None, quick=False, timi
             f"data/{e(spec.name)}/</a></span></figcaption></figure>")
     parts.append("</div></body></html>")
     path = out / "index.html"
-    path.write_text("\n".join(parts), encoding="utf-8")
-    return path
+    return atomic_write_text(path, "\n".join(parts))

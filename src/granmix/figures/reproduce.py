@@ -14,6 +14,7 @@ Figures of one group share one ``compute`` call.
 from __future__ import annotations
 
 import csv
+import io
 import json
 import re
 import time
@@ -23,8 +24,9 @@ from pathlib import Path
 import matplotlib.pyplot as plt
 import numpy as np
 
+from ..io import atomic_write_text, make_folder
 from . import FIGURES, GROUPS, figure_by_name
-from .base import curve, curve_names, status
+from .base import curve, curve_names, save_figure, status
 from .style import RC
 
 __all__ = ["reproduce", "ReproduceResult", "write_curves"]
@@ -46,18 +48,20 @@ def _slug(text: str) -> str:
 
 
 def write_curves(data: dict, folder: Path) -> list[Path]:
-    """One CSV per curve of ``data`` in ``folder`` (columns in insertion order)."""
-    folder.mkdir(parents=True, exist_ok=True)
+    """One CSV per curve of ``data`` in ``folder`` (columns in insertion order), each written
+    atomically."""
+    make_folder(folder)
     paths = []
     for name in curve_names(data):
         cols = curve(data, name)
         path = folder / f"{_slug(name)}.csv"
-        with path.open("w", newline="") as fh:
-            w = csv.writer(fh)
-            fh.write(f"# {name}\n")
-            w.writerow(list(cols))
-            for row in zip(*cols.values()):
-                w.writerow(["" if not np.isfinite(v) else repr(float(v)) for v in row])
+        fh = io.StringIO(newline="")
+        w = csv.writer(fh)
+        fh.write(f"# {name}\n")
+        w.writerow(list(cols))
+        for row in zip(*cols.values()):
+            w.writerow(["" if not np.isfinite(v) else repr(float(v)) for v in row])
+        atomic_write_text(path, fh.getvalue())
         paths.append(path)
     return paths
 
@@ -71,7 +75,7 @@ def reproduce(out_dir, quick: bool = False, only=None, *, report: bool = True,
     """
     t_start = time.perf_counter()
     out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
+    make_folder(out)
     specs = FIGURES if not only else [figure_by_name(n) for n in only]
     cache = out / "cache"
     say = progress or (lambda msg: None)
@@ -91,7 +95,7 @@ def reproduce(out_dir, quick: bool = False, only=None, *, report: bool = True,
             fig = spec.plot(data)
             for ext in ("png", "pdf"):
                 path = out / f"{spec.name}.{ext}"
-                fig.savefig(path)
+                save_figure(fig, path)
                 files.append(path)
             plt.close(fig)
             files += write_curves(data, out / "data" / spec.name)
@@ -99,7 +103,7 @@ def reproduce(out_dir, quick: bool = False, only=None, *, report: bool = True,
     wall = time.perf_counter() - t_start
     meta = {"quick": bool(quick), "timings_s": timings, "total_s": wall,
             "figures": [s.name for s in done]}
-    (out / "timings.json").write_text(json.dumps(meta, indent=1))
+    atomic_write_text(out / "timings.json", json.dumps(meta, indent=1))
     index = None
     if report:
         from .report import write_report
