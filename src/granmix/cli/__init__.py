@@ -8,9 +8,18 @@ the work: :mod:`.coefficients` (:func:`granmix.tables.coefficient_rows`), :mod:`
 :mod:`.dsmc` (:mod:`granmix.dsmc.study`); shared options and the output writer are in
 :mod:`.options`.
 
-``main(argv=None) -> int`` parses and runs every command; errors of any command print one line
-``error: ...`` on stderr and return exit code 2 (no traceback); a DSMC run that is not
-converged returns 3, an interrupted one 130.
+``main(argv=None) -> int`` parses and runs every command and is the one error path: no
+traceback reaches the user (unless ``granmix --debug ...``). Every failure is one line
+``error: ...`` on stderr and an exit status:
+
+* 2: bad input or environment: a bad option or parameter, memory exhausted (MemoryError), a
+  file that cannot be written or read (the path and the reason, e.g. ``error: cannot write
+  results/x.json: Permission denied``; full disk, missing or read-only folder), a corrupt or
+  foreign checkpoint;
+* 3: a DSMC run that finished but is not converged;
+* 130: interrupted (Ctrl-C; an interrupted write leaves the old file as it was);
+* 1: anything else, a bug: ``error: internal error (<type>: <message>); rerun with --debug
+  for the traceback``.
 
 Output field names of ``coefficients --format json|csv`` are stable (scripts parse them) and
 documented in the README:
@@ -24,12 +33,15 @@ names; ``--format table`` (default) fits in 100 columns, ``--format wide`` is on
 
 from __future__ import annotations
 
+import errno
+import os
 import sys
 from collections.abc import Sequence
 
 import click
 
 from .. import __version__
+from ..io import WriteError
 from ..mixture import ParameterError
 from .coefficients import coefficients
 from .convergence import convergence
@@ -42,8 +54,13 @@ __all__ = ["main", "cli"]
 
 @click.group(context_settings={"help_option_names": ["-h", "--help"]})
 @click.version_option(__version__, prog_name="granmix")
-def cli() -> None:
+@click.option("--debug", is_flag=True,
+              help="Let the Python traceback of an error through (for bug reports).")
+@click.pass_context
+def cli(ctx: click.Context, debug: bool) -> None:
     """granmix: kinetic theory and DSMC of diffusion in dilute granular binary mixtures."""
+    if isinstance(ctx.obj, dict):
+        ctx.obj["debug"] = debug
 
 
 for _command in (coefficients, convergence, dsmc, reproduce, segregation):
@@ -51,28 +68,57 @@ for _command in (coefficients, convergence, dsmc, reproduce, segregation):
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Run the CLI; return the exit status (0 ok, 2 bad input, 3 a DSMC run that is not
-    converged, 130 interrupted)."""
+    """Run the CLI; return the exit status (0 ok, 1 internal error, 2 bad input or
+    environment, 3 a DSMC run that is not converged, 130 interrupted)."""
     args = list(sys.argv[1:] if argv is None else argv)
     no_args = getattr(click.exceptions, "NoArgsIsHelpError", None)
+    state = {"debug": False}
     try:
         # standalone_mode=False: a command's ctx.exit(code) comes back as the return value
-        rv = cli.main(args=args, prog_name="granmix", standalone_mode=False)
+        rv = cli.main(args=args, prog_name="granmix", standalone_mode=False, obj=state)
     except click.UsageError as exc:
         if no_args is not None and isinstance(exc, no_args):
             click.echo(cli.get_help(click.Context(cli, info_name="granmix")))
             return 0
-        click.echo(f"error: {exc.format_message()}", err=True)
-        return 2
+        return _fail(exc.format_message(), 2)
     except click.ClickException as exc:
-        click.echo(f"error: {exc.format_message()}", err=True)
-        return 2
+        return _fail(exc.format_message(), 2)
     except ParameterError as exc:
-        click.echo(f"error: {exc}", err=True)
-        return 2
+        return _fail(str(exc), 2)
     except (click.exceptions.Abort, KeyboardInterrupt):
-        click.echo("error: interrupted", err=True)
-        return 130
+        return _fail("interrupted", 130)
     except click.exceptions.Exit as exc:
         return int(exc.exit_code or 0)
+    except Exception as exc:
+        if state["debug"]:
+            raise
+        return _fail(*_describe(exc))
     return rv if isinstance(rv, int) else 0
+
+
+def _fail(message: str, code: int) -> int:
+    message = " ".join(str(message).split())  # one line, whatever the exception carried
+    try:
+        click.echo(f"error: {message}", err=True)
+    except OSError:  # standard error itself is gone
+        pass
+    return code
+
+
+def _describe(exc: Exception) -> tuple[str, int]:
+    """The one-line message and exit status of an exception that no command handled."""
+    if isinstance(exc, MemoryError):
+        detail = str(exc) or "no detail"
+        return (f"out of memory ({detail}); use a smaller grid, fewer particles or a lower "
+                "order", 2)
+    if isinstance(exc, WriteError):
+        return str(exc), 2
+    if isinstance(exc, OSError):
+        reason = exc.strerror or str(exc) or type(exc).__name__
+        if exc.errno == errno.ENOSPC:
+            reason = "No space left on device"
+        if exc.filename is not None:
+            return f"cannot access {os.fsdecode(exc.filename)}: {reason}", 2
+        return reason, 2
+    return (f"internal error ({type(exc).__name__}: {exc}); rerun with --debug for the "
+            "traceback", 1)
