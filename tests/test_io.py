@@ -10,8 +10,10 @@ import pytest
 
 from granmix.io import (
     WriteError,
+    atomic_write_bytes,
     atomic_write_json,
     atomic_write_npz,
+    atomic_write_stream,
     atomic_write_text,
     file_mode,
     make_folder,
@@ -21,6 +23,8 @@ WRITERS = {
     "text": lambda p: atomic_write_text(p, "x\n"),
     "json": lambda p: atomic_write_json(p, {"a": [1.0, float("nan")]}),
     "npz": lambda p: atomic_write_npz(p, a=np.arange(3.0)),
+    "bytes": lambda p: atomic_write_bytes(p, b"\x89PNG"),
+    "stream": lambda p: atomic_write_stream(p, lambda fh: fh.write("a,b\n1,2\n")),
 }
 
 

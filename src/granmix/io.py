@@ -27,7 +27,7 @@ from typing import Any
 import numpy as np
 
 __all__ = ["atomic_write_text", "atomic_write_json", "atomic_write_npz", "atomic_write_stream",
-           "to_jsonable", "WriteError", "file_mode", "make_folder"]
+           "atomic_write_bytes", "to_jsonable", "WriteError", "file_mode", "make_folder"]
 
 
 class WriteError(OSError):
