@@ -25,7 +25,7 @@ SRC = ROOT / "src"
 #: ``granmix`` is the facade ``granmix/__init__.py`` (Mixture, diffusion_coefficients, ...).
 LAYERS = {
     "granmix.mixture": 0, "granmix.io": 0,
-    "granmix.quadrature": 1,
+    "granmix.quadrature": 1, "granmix.resources": 1,
     "granmix.theory": 2,
     "granmix": 3,
     "granmix.modified_sonine": 4, "granmix.convergence": 4, "granmix.segregation_diagram": 4,

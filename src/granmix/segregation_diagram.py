@@ -21,6 +21,7 @@ import contourpy
 import numpy as np
 
 from .mixture import Mixture, ParameterError
+from .resources import check_memory
 from .theory.collision import collision_frequencies
 from .theory.diffusion import diffusion_coefficients
 from .theory.hcs import homogeneous_cooling_state
@@ -78,6 +79,10 @@ def phase_diagram(
     n_om, n_mu = (resolution, resolution) if np.isscalar(resolution) else resolution
     if int(n_om) < 2 or int(n_mu) < 2:
         raise ParameterError(f"resolution must be at least 2 points per axis, got {resolution!r}")
+    # the grid is solved whole: HCS, frequencies and the second-Sonine system (9 x 9) per
+    # point, about 1.5 kB
+    check_memory(1500.0 * int(n_om) * int(n_mu), f"a phase diagram of {int(n_om)} x "
+                 f"{int(n_mu)} points", "use a lower resolution")
     (o_lo, o_hi), (m_lo, m_hi) = diameter_ratio_range, mass_ratio_range
     if not (0 < o_lo < o_hi) or not (0 < m_lo < m_hi):
         raise ParameterError(

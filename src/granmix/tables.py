@@ -23,18 +23,103 @@ Warnings of flagged points (RuntimeWarning) pass through to the caller.
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Sequence
+import math
+from collections.abc import Iterable, Iterator, Sequence
+from dataclasses import dataclass
 
 import numpy as np
 
 from .mixture import Mixture, ParameterError
+from .resources import check_memory
 
 __all__ = ["MIXTURE_FIELDS", "coefficient_rows", "regime_labels", "segregation_rows",
-           "select_columns"]
+           "select_columns", "ParameterGrid", "ROWS_PER_CHUNK", "MAX_GRID_POINTS"]
+
+#: points evaluated (and rows held) at a time when a grid is streamed: ~50 MB of rows
+ROWS_PER_CHUNK = 1 << 14
+#: the largest grid accepted at all: 10^12 points take ~12 days at 10^6 points/s
+MAX_GRID_POINTS = 10**12
+#: bytes per point of a grid held whole: 7 parameter arrays (and their meshgrid), the
+#: results of two orders with their HCS and frequencies (~60 arrays), one row dict (~2 kB)
+BYTES_PER_HELD_POINT = 8 * (3 * 7 + 60) + 2048
 
 #: the mixture parameters, first fields of every row (names of :meth:`Mixture.as_dict`)
 MIXTURE_FIELDS = ("dimension", "mole_fraction", "mass_ratio", "diameter_ratio", "alpha_11",
                   "alpha_22", "alpha_12")
+
+
+@dataclass(frozen=True)
+class ParameterGrid:
+    """The Cartesian product of parameter axes, read point range by point range.
+
+    ``axes`` maps names of :class:`~granmix.mixture.Mixture` fields (``dimension``,
+    ``mole_fraction``, ``mass_ratio``, ``diameter_ratio``, ``alpha_11``, ``alpha_22``,
+    ``alpha_12``), or ``alpha`` for the alpha_ij that are not axes of their own, to 1-D
+    arrays; the grid runs over them in C order (the last axis fastest), as
+    ``numpy.meshgrid(..., indexing="ij")`` does. Every value is validated when the grid is
+    made, so an error comes before any output. :meth:`chunks` yields the grid as mixtures of
+    at most ``ROWS_PER_CHUNK`` points, so any grid is evaluated in constant memory;
+    :meth:`mixture` holds it whole (refused beyond the memory budget).
+    """
+
+    axes: dict
+
+    def __post_init__(self):
+        axes = {k: np.asarray(v, dtype=float).reshape(-1) for k, v in self.axes.items()}
+        object.__setattr__(self, "axes", axes)
+        defaults = {"dimension": 3, "mole_fraction": 0.5}
+        dims = axes.get("dimension")
+        if dims is not None and not np.all(np.isfinite(dims) & (dims == np.round(dims))
+                                           & (dims >= 2)):
+            raise ParameterError(f"dimension must be an integer >= 2, got {dims.tolist()}")
+        for name, values in axes.items():  # the rules of Mixture itself, axis by axis
+            field = "alpha_12" if name == "alpha" else name
+            kw = {**defaults, field: values}
+            try:
+                Mixture(kw.pop("dimension"), kw.pop("mole_fraction"), **kw)
+            except ParameterError as exc:
+                if name == "alpha":
+                    raise ParameterError(str(exc).replace("alpha_12", "alpha")) from None
+                raise
+        if self.size > MAX_GRID_POINTS:
+            raise ParameterError(
+                f"the parameter grid has {self.size:.3g} points (axes of "
+                f"{' x '.join(str(n) for n in self.shape)}), more than {MAX_GRID_POINTS:.0e}, "
+                f"which would take ~{self.size / 1e6 / 86400 / 365:.3g} years at 10^6 points/s")
+
+    @property
+    def shape(self) -> tuple[int, ...]:
+        return tuple(int(v.size) for v in self.axes.values())
+
+    @property
+    def size(self) -> int:
+        """Number of points (a Python integer: no overflow)."""
+        return math.prod(self.shape)
+
+    def points(self, start: int, stop: int) -> Mixture:
+        """The points ``start <= k < stop`` of the flattened grid as a 1-D mixture."""
+        index = np.unravel_index(np.arange(start, stop), self.shape)
+        v = {name: axis[i] for (name, axis), i in zip(self.axes.items(), index)}
+        alphas = [v[n] if n in v else v.get("alpha", 1.0)
+                  for n in ("alpha_11", "alpha_22", "alpha_12")]
+        return Mixture(np.asarray(v.get("dimension", 3)).astype(int),
+                       v.get("mole_fraction", 0.5), v.get("mass_ratio", 1.0),
+                       v.get("diameter_ratio", 1.0), *alphas)
+
+    def mixture(self) -> Mixture:
+        """The whole grid as one mixture (one row per point); refused (one line) if holding it
+        and its results would exceed the memory budget."""
+        check_memory(self.size * BYTES_PER_HELD_POINT,
+                     f"a grid of {self.size:,} points held at once",
+                     "--format csv or json streams any grid in constant memory")
+        return self.points(0, self.size)
+
+    def chunks(self, size: int | None = None) -> Iterator[Mixture]:
+        """The grid as consecutive 1-D mixtures of at most ``size`` points (default
+        :data:`ROWS_PER_CHUNK`)."""
+        size = ROWS_PER_CHUNK if size is None else int(size)
+        for start in range(0, self.size, size):
+            yield self.points(start, min(self.size, start + size))
 
 
 def _rows(columns: dict, shape: tuple, integer: Iterable[str]) -> list[dict]:

@@ -9,13 +9,13 @@ from __future__ import annotations
 import click
 
 from .options import (
-    emit,
-    mixture_from_options,
+    emit_grid,
+    grid_from_options,
+    memory_option,
     mixture_options,
     output_options,
     reference_keyword,
     reference_option,
-    report_warnings,
 )
 
 __all__ = ["coefficients", "parse_orders"]
@@ -29,6 +29,7 @@ __all__ = ["coefficients", "parse_orders"]
                    "40 ms with --reference hcs-cumulants)")
 @reference_option
 @output_options
+@memory_option
 @click.option("--output", "-o", type=click.Path(dir_okay=False, writable=True), default=None,
               help="write to this file instead of standard output")
 def coefficients(order: str, reference: str, fmt: str, columns: str | None,
@@ -45,15 +46,14 @@ def coefficients(order: str, reference: str, fmt: str, columns: str | None,
     """
     from ..tables import coefficient_rows
 
-    mix = mixture_from_options(options)
+    grid = grid_from_options(options)
     orders = parse_orders(order)
     ref = reference_keyword(reference)
-    with report_warnings():
-        rows = coefficient_rows(mix, orders, reference=ref)
     title = ("granmix: reduced diffusion coefficients (first [1] and second [2] Sonine)"
              if ref == "maxwellian" else "granmix: reduced diffusion coefficients, Sonine [N] "
              "around the HCS reference with fourth cumulants")
-    emit(rows, fmt, title, columns=columns, output=output)
+    emit_grid(grid, lambda mix: coefficient_rows(mix, orders, reference=ref), fmt, title,
+              columns=columns, output=output)
 
 
 def parse_orders(text: str) -> tuple[int, ...]:

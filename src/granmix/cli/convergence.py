@@ -11,6 +11,7 @@ import click
 
 from .options import (
     emit,
+    memory_option,
     mixture_options,
     output_options,
     reference_keyword,
@@ -21,7 +22,8 @@ from .options import (
 
 __all__ = ["convergence", "MAX_ORDER"]
 
-#: the order-N systems beyond this are slow (node sets grow as N^4) and ill-conditioned
+#: the order-N systems beyond this are slow (the bracket nodes grow as N^5 in d = 3, N^4 in
+#: d = 2: granmix.quadrature.laguerre.pair_bracket_cost) and ill-conditioned
 MAX_ORDER = 10
 
 
@@ -32,6 +34,7 @@ MAX_ORDER = 10
                    "~0.1 s at N = 6; a few times more with --reference hcs-cumulants)")
 @reference_option
 @output_options
+@memory_option
 def convergence(max_order: int, reference: str, fmt: str, columns: str | None,
                 **options) -> None:
     """Convergence of the Sonine expansion at one mixture point: one row per order N = 1..max.

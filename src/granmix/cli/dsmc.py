@@ -36,7 +36,7 @@ from ..dsmc.study import (
     run_measurement,
 )
 from ..mixture import ParameterError
-from .options import mixture_options, single_mixture_from_options
+from .options import memory_option, mixture_options, single_mixture_from_options
 
 __all__ = ["dsmc", "EXIT_NOT_CONVERGED"]
 
@@ -47,6 +47,7 @@ EXIT_NOT_CONVERGED = 3
 def _options(default_x: float):
     def deco(f):
         opts = [
+            memory_option,
             click.option("--particles", type=int, default=100_000, show_default=True,
                          help="Simulated particles: total N (mixture scheme) or per species "
                               "(tracer scheme)."),

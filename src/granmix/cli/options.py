@@ -16,7 +16,9 @@ import csv
 import io
 import json
 import math
+import re
 import sys
+import textwrap
 import warnings
 from collections.abc import Callable, Iterator
 
@@ -25,17 +27,21 @@ import numpy as np
 
 from .. import __version__
 from ..io import to_jsonable
-from ..mixture import Mixture, ParameterError, check_range
-from ..tables import MIXTURE_FIELDS, select_columns
+from ..mixture import Mixture, ParameterError
+from ..resources import check_memory
+from ..tables import MIXTURE_FIELDS, ParameterGrid, select_columns
 
-__all__ = ["parse_values", "mixture_options", "mixture_from_options",
+__all__ = ["parse_values", "mixture_options", "mixture_from_options", "grid_from_options",
            "single_mixture_from_options", "reference_option", "reference_keyword",
-           "output_options", "write_rows", "emit", "report_warnings", "FORMATS", "TABLE_WIDTH"]
+           "output_options", "write_rows", "emit", "emit_grid", "write_row_stream",
+           "report_warnings", "memory_option", "FORMATS", "TABLE_WIDTH", "TABLE_MAX_ROWS"]
 
 #: values of --format
 FORMATS = ("table", "wide", "json", "csv")
 #: the most characters per line of the default table view
 TABLE_WIDTH = 100
+#: the most rows the table formats print (a larger grid: --format csv or json, streamed)
+TABLE_MAX_ROWS = 10_000
 
 
 # ---------------------------------------------------------------------------- parameter parsing
@@ -54,12 +60,14 @@ def parse_values(name: str, text: str | float | int | None) -> np.ndarray | None
             start, stop, num = float(parts[0]), float(parts[1]), int(parts[2])
             if num < 1:
                 raise ValueError
-            return np.linspace(start, stop, num)
-        return np.array([float(v) for v in s.split(",")])
+        else:
+            return np.array([float(v) for v in s.split(",")])
     except ValueError:
         raise click.BadParameter(
             f"{name} must be a number, a list A,B,C or a range START:STOP:NUM, got {text!r}"
         ) from None
+    check_memory(16.0 * num, f"{name} {s} ({num:,} values)")
+    return np.linspace(start, stop, num)
 
 
 _MIXTURE_OPTIONS = [
@@ -104,29 +112,27 @@ def single_mixture_from_options(options: dict, command: str) -> Mixture:
     return mix[0]
 
 
-def mixture_from_options(options: dict) -> Mixture:
-    """The Cartesian grid of all given values, flattened to one row per point.
+def grid_from_options(options: dict) -> ParameterGrid:
+    """The Cartesian grid of all given values (:class:`granmix.tables.ParameterGrid`), not yet
+    evaluated: every value validated, the point count checked.
 
     ``--alpha`` is one axis of the grid; an ``--alpha-ij`` that is not given follows it
     (alpha_ij = alpha along that axis), one that is given is an axis of its own.
     """
     axes = {n: parse_values("--" + n.replace("_", "-"), options.get(n))
             for n in ("dimension", "mole_fraction", "mass_ratio", "diameter_ratio", "alpha")}
-    check_range("alpha", axes["alpha"], low=0.0, high=1.0, low_open=True)
     explicit = {n: parse_values("--" + n.replace("_", "-"), options.get(n))
                 for n in ("alpha_11", "alpha_22", "alpha_12") if options.get(n) is not None}
     axes.update(explicit)
     if explicit and len(explicit) == 3:
         axes.pop("alpha")  # every alpha_ij given: --alpha plays no role
-    dims = axes["dimension"]
-    if np.any(dims != np.round(dims)):
-        raise ParameterError(f"dimension must be an integer >= 2, got {dims.tolist()}")
-    names = list(axes)
-    grids = dict(zip(names, (g.ravel() for g in np.meshgrid(*axes.values(), indexing="ij"))))
-    alphas = [grids[n] if n in grids else grids["alpha"]
-              for n in ("alpha_11", "alpha_22", "alpha_12")]
-    return Mixture(grids["dimension"].astype(int), grids["mole_fraction"], grids["mass_ratio"],
-                   grids["diameter_ratio"], *alphas)
+    return ParameterGrid({k: v for k, v in axes.items() if v is not None})
+
+
+def mixture_from_options(options: dict) -> Mixture:
+    """The grid of :func:`grid_from_options` as one mixture, flattened to one row per point
+    (refused, in one line, beyond the memory budget)."""
+    return grid_from_options(options).mixture()
 
 
 #: --reference values and the keyword of granmix.theory.sonine_n.sonine_solution they select
@@ -143,6 +149,26 @@ def reference_keyword(value: str) -> str:
     """The ``reference`` keyword of :func:`granmix.theory.sonine_n.sonine_solution` for a
     ``--reference`` value."""
     return _REFERENCES[value]
+
+
+def _set_memory_budget(ctx, param, value):
+    from ..resources import set_memory_budget
+
+    try:
+        set_memory_budget(value)  # None (not given): the available memory
+    except ParameterError as exc:
+        raise click.BadParameter(str(exc).replace("max_memory must", "must")) from None
+    return value
+
+
+#: ``--max-memory SIZE``: the budget of every memory estimate of the command
+#: (:mod:`granmix.resources`); without it the memory available to the process
+memory_option = click.option(
+    "--max-memory", default=None, metavar="SIZE", expose_value=False, is_eager=True,
+    callback=_set_memory_budget,
+    help="memory budget, e.g. 8G or 500M (default: the memory available; also "
+         "GRANMIX_MAX_MEMORY): a computation estimated to need more is refused before it "
+         "starts")
 
 
 # ---------------------------------------------------------------------------- output options
@@ -179,6 +205,85 @@ def emit(rows: list[dict], fmt: str, title: str, *, columns: str | None = None,
         write_rows(rows, fmt, sys.stdout, title, fold_constants=fold)
 
 
+def emit_grid(grid: ParameterGrid, make_rows: Callable[[Mixture], list[dict]], fmt: str,
+              title: str, *, columns: str | None = None, output: str | None = None,
+              show_warnings: bool = True) -> None:
+    """Evaluate ``make_rows`` over ``grid`` and write the rows like :func:`emit`.
+
+    ``json`` and ``csv`` stream: the grid is evaluated :data:`granmix.tables.ROWS_PER_CHUNK`
+    points at a time and each chunk is written before the next is computed, so any grid runs
+    in constant memory (the output is the same as :func:`write_rows` would write). The table
+    formats hold every row and print at most :data:`TABLE_MAX_ROWS` of them; a larger grid
+    is refused, naming the formats that stream. The RuntimeWarnings of flagged points are
+    printed as ``warning: ...`` lines (:func:`report_warnings`; with ``show_warnings``), the
+    counts of a streamed grid added up over its chunks.
+    """
+    if fmt in ("table", "wide"):
+        if grid.size > TABLE_MAX_ROWS:
+            raise click.UsageError(
+                f"--format {fmt}: a table of {grid.size:,} rows is too large to print (at most "
+                f"{TABLE_MAX_ROWS:,}); use --format csv or --format json, which stream any grid "
+                "in constant memory (with --output FILE to write it to a file)")
+        with report_warnings(show_warnings):
+            rows = make_rows(grid.mixture())
+        emit(rows, fmt, title, columns=columns, output=output)
+        return
+    names = None if columns is None else columns.split(",")
+
+    totals: dict = {}
+
+    def chunks():
+        for mixture in grid.chunks():
+            with warnings.catch_warnings(record=True) as caught:
+                warnings.simplefilter("always", RuntimeWarning)
+                rows = make_rows(mixture)
+            _tally(caught, totals)
+            if names is not None:
+                try:
+                    rows = select_columns(rows, names)
+                except ParameterError as exc:
+                    raise click.UsageError(f"--columns: {exc}") from None
+            yield rows
+
+    if output:
+        from ..io import atomic_write_stream
+
+        counted = []
+        atomic_write_stream(output, lambda stream: counted.append(
+            write_row_stream(chunks(), fmt, stream)))
+        click.echo(f"wrote {counted[0]} row(s) to {output}", err=True)
+    else:
+        write_row_stream(chunks(), fmt, sys.stdout)
+    for (text, _), count in totals.items() if show_warnings else ():
+        click.echo(f"warning: {text if count is None else f'{count}{text}'}", err=True)
+
+
+def write_row_stream(chunks, fmt: str, stream) -> int:
+    """Write an iterable of row lists as ``json`` or ``csv``, chunk by chunk, exactly as
+    :func:`write_rows` writes their concatenation; returns the number of rows."""
+    n = 0
+    if fmt == "csv":
+        writer = None
+        for rows in chunks:
+            for r in rows:
+                if writer is None:
+                    writer = csv.DictWriter(stream, fieldnames=list(r), lineterminator="\n")
+                    writer.writeheader()
+                writer.writerow({k: _csv_cell(v) for k, v in r.items()})
+                n += 1
+        return n
+    if fmt != "json":
+        raise ValueError(f"write_row_stream writes json or csv, not {fmt!r}")
+    stream.write('{\n  "granmix_version": ' + json.dumps(__version__) + ',\n  "rows": [')
+    for rows in chunks:
+        for r in rows:
+            stream.write(("," if n else "") + "\n"
+                         + textwrap.indent(json.dumps(to_jsonable(r), indent=2), "    "))
+            n += 1
+    stream.write("\n  ]\n}\n" if n else "]\n}\n")
+    return n
+
+
 @contextlib.contextmanager
 def report_warnings(show: bool = True) -> Iterator[None]:
     """Collect the RuntimeWarnings of the block (flagged points) and print each as one line
@@ -189,6 +294,25 @@ def report_warnings(show: bool = True) -> Iterator[None]:
     for w in caught:
         if show and issubclass(w.category, RuntimeWarning):
             click.echo(f"warning: {w.message}", err=True)
+
+
+#: "<count> point(s) ..." messages of flagged points, added up over the chunks of a grid
+_COUNTED = re.compile(r"^(\d+)( point\(s\) .*)$", re.S)
+
+
+def _tally(caught, totals: dict) -> None:
+    """Add the RuntimeWarnings of one chunk to ``totals``: the k-th message of a kind (its
+    text without the leading count) is added to the k-th of that kind of the other chunks."""
+    seen: dict = {}
+    for w in caught:
+        if not issubclass(w.category, RuntimeWarning):
+            continue
+        m = _COUNTED.match(str(w.message))
+        rest, count = (m.group(2), int(m.group(1))) if m else (str(w.message), None)
+        k = seen.get(rest, 0)
+        seen[rest] = k + 1
+        old = totals.get((rest, k))
+        totals[(rest, k)] = None if count is None else (old or 0) + count
 
 
 # ---------------------------------------------------------------------------- output formats

@@ -11,12 +11,12 @@ import click
 import numpy as np
 
 from .options import (
-    emit,
-    mixture_from_options,
+    emit_grid,
+    grid_from_options,
+    memory_option,
     mixture_options,
     output_options,
     parse_values,
-    report_warnings,
 )
 
 __all__ = ["segregation"]
@@ -27,6 +27,7 @@ __all__ = ["segregation"]
 @click.option("--order", type=click.Choice(["1", "2", "both"]), default="both",
               show_default=True, help="Sonine approximation.")
 @output_options
+@memory_option
 @click.option("--phase-diagram", "phase_png", default=None, type=click.Path(dir_okay=False),
               help="Also draw the BNE/RBNE diagram in the (sigma_1/sigma_2, m_1/m_2) plane at "
                    "the given x_1 and alphas to this PNG (boundary data to the same name .csv).")
@@ -47,12 +48,13 @@ def segregation(order, fmt, columns, phase_png, diameter_ratio_range, mass_ratio
     """
     from ..tables import segregation_rows
 
-    mix = mixture_from_options(options)
+    grid = grid_from_options(options)
     orders = (1, 2) if order == "both" else (int(order),)
-    with report_warnings(show=False):
-        rows = segregation_rows(mix, orders)
-    emit(rows, fmt, "granmix: thermal diffusion factor and segregation regime", columns=columns)
+    emit_grid(grid, lambda mix: segregation_rows(mix, orders), fmt,
+              "granmix: thermal diffusion factor and segregation regime", columns=columns,
+              show_warnings=False)
     if phase_png:
+        mix = grid.mixture()
         fixed = {k: np.unique(np.reshape(v, -1)) for k, v in mix.as_dict().items()
                  if k not in ("mass_ratio", "diameter_ratio")}
         many = [k for k, v in fixed.items() if v.size != 1]

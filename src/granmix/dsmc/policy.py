@@ -30,6 +30,7 @@ wrong, or overridden badly, is reported as "not converged", never as a tight err
 from __future__ import annotations
 
 import math
+import os
 import time as _time
 from collections.abc import Callable, Sequence
 from dataclasses import asdict, dataclass, field
@@ -39,6 +40,7 @@ from scipy.integrate import trapezoid
 from scipy.optimize import curve_fit
 
 from ..mixture import Mixture, ParameterError
+from ..resources import check_memory
 from . import measure
 from .measure import MIN_BLOCKS, WINDOW_START
 from .run import (
@@ -266,6 +268,26 @@ def _check_positive(name: str, value, integer: bool = False) -> None:
         raise ParameterError(f"{name} must be a finite number in (0, inf), got {value!r}")
 
 
+#: bytes per simulated particle of one replica: its 64-byte row, its block-start velocity
+#: (8 d bytes) and a margin for the sampling temporaries (measured: 81 B per particle in
+#: d = 3, 2 x 10^6 particles; the estimate 1.25 (64 + 8 d) = 110 B)
+def particle_bytes(dimension: int) -> float:
+    """Estimated memory of one simulated particle of one replica (bytes)."""
+    return 1.25 * (64 + 8 * int(dimension))
+
+
+def check_particle_memory(mixture: Mixture, scheme: str, particles: int, replicas: int) -> None:
+    """Refuse (one line) a run whose particle arrays would not fit in the memory budget: the
+    simulated particles of ``scheme`` (twice ``particles`` in the tracer scheme) times the
+    replicas that run at once (at most one per core)."""
+    rows = sum(species_counts(mixture, scheme, particles))
+    at_once = max(1, min(int(replicas), os.cpu_count() or 1))
+    need = rows * particle_bytes(int(mixture.dimension)) * at_once
+    check_memory(need, f"particles={particles:,} ({rows:,} simulated, {at_once} replica(s) "
+                       "at once)", "use fewer --particles (the error bars shrink only as "
+                                   "1/sqrt(N)) or fewer --replicas")
+
+
 def plan_run(mixture: Mixture, scheme: str, tagged: Sequence[int] | None, *, particles: int,
              replicas: int = 2, seed: int = 0, time: str = "scaled",
              block_length: float | None = None, transient: float | None = None,
@@ -291,6 +313,7 @@ def plan_run(mixture: Mixture, scheme: str, tagged: Sequence[int] | None, *, par
         raise ParameterError(f"transient must be a finite number in [0, inf), got {transient!r}")
     # validates the mixture, scheme, particles and seed before any simulation
     RunConfig(mixture, scheme=scheme, particles=particles, seed=seed, time=time)
+    check_particle_memory(mixture, scheme, int(particles), replicas)
     if pilot is None:
         n_pilot = min(int(particles), int(pilot_particles))
         pilot = run_pilot(mixture, scheme, tagged, seed=seed, particles=n_pilot,

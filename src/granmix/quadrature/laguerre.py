@@ -54,7 +54,7 @@ import numpy as np
 from .engine import collision_nodes, paired_collision_nodes
 
 __all__ = ["laguerre_values", "basis_norms", "sonine_s2", "RadialRule", "radial_rule",
-           "PairBrackets", "pair_brackets", "pair_brackets_reference"]
+           "PairBrackets", "pair_brackets", "pair_brackets_reference", "pair_bracket_cost"]
 
 
 def laguerre_values(x: np.ndarray, order: int, alpha: float) -> np.ndarray:
@@ -154,6 +154,28 @@ def _scalar_nodes(dimension: int, degree: int, rule=paired_collision_nodes):
     for a in arrays:
         a.setflags(write=False)
     return arrays
+
+
+def pair_bracket_cost(dimension: int, order: int, cumulant_weights: bool = False
+                      ) -> tuple[int, float, float]:
+    """(nodes, peak bytes, seconds): the cost of the order-N brackets of one parameter
+    point, without building them (the nodes and the peak of one :func:`pair_brackets` call,
+    the time of all the calls of one point).
+
+    The node count is that of :func:`granmix.quadrature.engine.paired_collision_nodes` at the
+    degree :func:`pair_brackets` asks for, (2N)^2 N 4N^2 = 16 N^5 in d = 3 (the r-rule drops
+    out in d = 2). The peak holds about 6N + 30 (10N + 35 with the cumulant weights) float
+    arrays of that length: Laguerre values at three velocities, the weighted changes, the node
+    arrays. Measured peaks (2 cores, d = 3): 0.55 GB at N = 9, 1.7 GB at N = 11, 4.5 GB at
+    N = 13 (this estimate: 0.59, 1.8, 4.8 GB); the time, about 2e-8 s per node and N^2, was
+    1.6 s, 5.6 s and 15 s per point (estimate 1.5, 6.2, 20 s).
+    """
+    d = int(dimension)
+    degree = 4 * int(order) - 2 + (4 if cumulant_weights else 0)
+    n_h, n = degree // 2 + 1, degree // 4 + 1
+    nodes = n_h * n_h * (1 if d == 2 else n) * 4 * n * n
+    arrays = (10 * order + 35) if cumulant_weights else (6 * order + 30)
+    return nodes, 8.0 * nodes * arrays, 2e-8 * nodes * order * order
 
 
 def pair_brackets(*, dimension: int, mass_i: float, mass_j: float, temperature_i: float,

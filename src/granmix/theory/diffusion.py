@@ -26,6 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..mixture import Mixture
+from ..resources import check_memory
 from .collision import CollisionFrequencies, collision_frequencies
 from .hcs import HomogeneousCoolingState, homogeneous_cooling_state
 from .sonine import (
@@ -153,6 +154,10 @@ def _warn_flags(flags: np.ndarray) -> None:
 def _chunked(mixture: Mixture, order: int) -> DiffusionCoefficients:
     """Evaluate a large grid block by block (bounded memory, cache-sized temporaries)."""
     shape = mixture.shape
+    # the results (about 60 arrays: coefficients, HCS, frequencies, amplitudes) and a flat
+    # copy of the parameters, held whole
+    check_memory(8.0 * 67 * mixture.size, f"the results of {mixture.size:,} points",
+                 "evaluate the grid in parts (granmix coefficients --format csv streams it)")
     flat = Mixture(*(np.reshape(v, -1) for v in mixture.as_dict().values()))
     n = flat.size
     out: dict[str, np.ndarray] = {}

@@ -44,7 +44,8 @@ import numpy as np
 
 from ..mixture import Mixture
 from ..quadrature.brackets import nu_0, pair_geometry
-from ..quadrature.laguerre import pair_brackets, radial_rule, sonine_s2
+from ..quadrature.laguerre import pair_bracket_cost, pair_brackets, radial_rule, sonine_s2
+from ..resources import check_memory
 from .diffusion import DiffusionCoefficients
 from .hcs import HomogeneousCoolingState, homogeneous_cooling_state
 from .hcs_cumulants import hcs_with_cumulants
@@ -342,6 +343,18 @@ def _lambda_at_the_ends(ends: Mixture, order: int, reference: str) -> np.ndarray
     return 2 * values[0] - values[1]
 
 
+def _check_cost(mixture: Mixture, order: int, reference: str) -> None:
+    """Refuse (one line, :class:`granmix.resources.ResourceError`) an order whose brackets
+    need more memory than the budget: the peak of one point, at the largest dimension."""
+    d = int(np.max(mixture.dimension))
+    _, peak, seconds = pair_bracket_cost(d, order, reference != "maxwellian")
+    hours = seconds / 3600
+    when = f"{hours:.3g} h" if hours >= 1 else f"{seconds:.2g} s"
+    check_memory(peak, f"Sonine order N = {order} (d = {d})",
+                 f"it would also take about {when} per point; granmix convergence shows how "
+                 "the coefficients and the condition number change with N")
+
+
 def sonine_solution(mixture: Mixture, order: int, *, reference: str = "maxwellian",
                     hcs: HomogeneousCoolingState | None = None) -> DiffusionCoefficients:
     r"""D*, D_p*, D'* and Lambda in the N-th Sonine approximation (quadrature-assembled).
@@ -380,6 +393,7 @@ def sonine_solution(mixture: Mixture, order: int, *, reference: str = "maxwellia
     if reference not in REFERENCES:
         raise ValueError(f"reference must be one of {', '.join(map(repr, REFERENCES))}, "
                          f"got {reference!r}")
+    _check_cost(mixture, int(order), reference)
     shape = mixture.shape
     flat = Mixture(*(np.reshape(v, -1) for v in mixture.as_dict().values()))
     if hcs is None:
