@@ -116,3 +116,16 @@ def test_near_pure_species_one_has_no_cancellation_in_the_fluxes():
     assert np.allclose(r.thermal_diffusion_factor, end.thermal_diffusion_factor, rtol=1e-5)
     assert np.allclose(r.D_prime_star / x2, r.D_prime_star[0] / x2[0], rtol=1e-4)
     assert np.allclose(r.D_p_star / x2, r.D_p_star[0] / x2[0], rtol=1e-4)
+
+
+def test_extreme_parameters_are_flagged_or_refused_never_an_exception():
+    """Brackets that overflow (mu = 1e-300) give a non-finite system: flagged singular, NaN;
+    a dimension beyond the Gauss rules' range is refused naming it."""
+    from granmix import ParameterError
+    from granmix.theory.sonine import FLAG_SINGULAR
+
+    r = _quiet(sonine_solution, Mixture(3, 0.5, 1e-300, 1.0, 1.0, 1.0, 1.0), 3)
+    assert int(r.flags) & FLAG_SINGULAR and np.isnan(r.D_star)
+    with pytest.raises(ParameterError, match=r"dimension must be <= 200 .* got 1000"):
+        sonine_solution(Mixture(1000, 0.5), 3)
+    assert np.isfinite(_quiet(sonine_solution, Mixture(200, 0.5, alpha_12=0.5), 3).D_star)

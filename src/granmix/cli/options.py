@@ -254,8 +254,11 @@ def emit_grid(grid: ParameterGrid, make_rows: Callable[[Mixture], list[dict]], f
         click.echo(f"wrote {counted[0]} row(s) to {output}", err=True)
     else:
         write_row_stream(chunks(), fmt, sys.stdout)
-    for (text, _), count in totals.items() if show_warnings else ():
-        click.echo(f"warning: {text if count is None else f'{count}{text}'}", err=True)
+    for (text, k), count in totals.items() if show_warnings else ():
+        if k >= 0:
+            click.echo(f"warning: {text if count is None else f'{count}{text}'}", err=True)
+    if show_warnings:
+        _echo_numpy_reports(totals.get(("numpy", -1)) or 0)
 
 
 def write_row_stream(chunks, fmt: str, stream) -> int:
@@ -291,9 +294,26 @@ def report_warnings(show: bool = True) -> Iterator[None]:
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always" if show else "ignore", RuntimeWarning)
         yield
+    numpy_reports = 0
     for w in caught:
         if show and issubclass(w.category, RuntimeWarning):
-            click.echo(f"warning: {w.message}", err=True)
+            if _NUMPY_FP.match(str(w.message)):
+                numpy_reports += 1
+            else:
+                click.echo(f"warning: {w.message}", err=True)
+    _echo_numpy_reports(numpy_reports)
+
+
+#: numpy's floating-point reports ("overflow encountered in multiply", ...): at extreme
+#: parameters there can be dozens; they are counted into one line
+_NUMPY_FP = re.compile(r"^(overflow|underflow|invalid value|divide by zero) encountered in ")
+
+
+def _echo_numpy_reports(n: int) -> None:
+    if n:
+        click.echo(f"warning: numpy reported {n} floating-point exception(s) (overflow, "
+                   "invalid value, division by zero) at these parameters; see the flags_N "
+                   "fields for the points the theory leaves undefined", err=True)
 
 
 #: "<count> point(s) ..." messages of flagged points, added up over the chunks of a grid
@@ -306,6 +326,9 @@ def _tally(caught, totals: dict) -> None:
     seen: dict = {}
     for w in caught:
         if not issubclass(w.category, RuntimeWarning):
+            continue
+        if _NUMPY_FP.match(str(w.message)):
+            totals[("numpy", -1)] = (totals.get(("numpy", -1)) or 0) + 1
             continue
         m = _COUNTED.match(str(w.message))
         rest, count = (m.group(2), int(m.group(1))) if m else (str(w.message), None)

@@ -118,7 +118,8 @@ def radial_rule(order: int, dimension: int, extra_degree: int = 4) -> RadialRule
     a = dimension / 2
     n = order + (extra_degree + 1) // 2 + 1
     x, w = roots_genlaguerre(n, a)
-    w = w / exp(lgamma(a))
+    with np.errstate(over="ignore", invalid="ignore"):
+        w = w / np.exp(lgamma(a))  # inf beyond d ~ 290: the system is then flagged singular
     L = laguerre_values(x, order, a)
     for arr in (x, w, L):
         arr.setflags(write=False)

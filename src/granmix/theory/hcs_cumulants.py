@@ -39,13 +39,14 @@ from dataclasses import dataclass, fields
 
 import numpy as np
 
-from ..mixture import Mixture, collision_frequency_nu_0, partial_temperatures
+from ..mixture import Mixture, ParameterError, collision_frequency_nu_0, partial_temperatures
 from ..quadrature.pair_tables import linearized_pair_moment, pair_table
 from .hcs import HomogeneousCoolingState
 from .hcs import temperature_ratio as maxwellian_temperature_ratio
 from .roots import safeguarded_newton
 
-__all__ = ["hcs_with_cumulants", "van_noije_ernst_a2", "MassGroup", "mass_groups"]
+__all__ = ["hcs_with_cumulants", "van_noije_ernst_a2", "MassGroup", "mass_groups",
+           "check_quadrature_dimension", "MAX_QUADRATURE_DIMENSION"]
 
 _H = 1e-30  # complex-step size
 
@@ -203,6 +204,22 @@ def _flat(arr, shape):
     return np.broadcast_to(np.asarray(arr, dtype=float), shape).ravel()
 
 
+#: the Gauss rules of the exact quadrature (weights ~ Gamma(d/2)) overflow beyond d ~ 290,
+#: and the reduced coefficients already span 1e100 at d = 200; the closed forms take any d
+MAX_QUADRATURE_DIMENSION = 200
+
+
+def check_quadrature_dimension(mixture: Mixture) -> None:
+    """ParameterError if the mixture's dimension is beyond what the exact quadrature of the
+    order-N solution and of this module can integrate in double precision."""
+    d = int(np.max(mixture.dimension))
+    if d > MAX_QUADRATURE_DIMENSION:
+        raise ParameterError(
+            f"dimension must be <= {MAX_QUADRATURE_DIMENSION} for the order-N solution and "
+            f"the HCS-cumulant reference (their Gauss rules overflow beyond), got {d}; the "
+            "closed forms (order 1, 2, Maxwellian reference) take any dimension")
+
+
 def hcs_with_cumulants(mixture: Mixture) -> HomogeneousCoolingState:
     """Solve gamma, a_{2,1}, a_{2,2} of the HCS (linearized Sonine theory) on a mixture grid.
 
@@ -215,6 +232,7 @@ def hcs_with_cumulants(mixture: Mixture) -> HomogeneousCoolingState:
     """
     if not isinstance(mixture, Mixture):
         raise TypeError(f"mixture must be a granmix.Mixture, got {type(mixture).__name__}")
+    check_quadrature_dimension(mixture)
     shape = mixture.shape
     n = int(np.prod(shape, dtype=int))
     gamma_m = _flat(maxwellian_temperature_ratio(mixture), shape)

@@ -48,7 +48,7 @@ from ..quadrature.laguerre import pair_bracket_cost, pair_brackets, radial_rule,
 from ..resources import check_memory
 from .diffusion import DiffusionCoefficients
 from .hcs import HomogeneousCoolingState, homogeneous_cooling_state
-from .hcs_cumulants import hcs_with_cumulants
+from .hcs_cumulants import check_quadrature_dimension, hcs_with_cumulants
 
 __all__ = ["sonine_solution", "reference_hcs", "MAX_CONDITION", "REFERENCES"]
 
@@ -265,8 +265,13 @@ def _solve_point(M, y, scale, x1):
     do not involve the a-unknowns; the a rows couple to b, c only through d zeta*/d x_1.
     """
     n_f = M.shape[0] // 3
-    Ms = M / scale[:, None] / scale[None, :]
-    ys = y / scale
+    with np.errstate(all="ignore"):
+        Ms = M / scale[:, None] / scale[None, :]
+        ys = y / scale
+    if not (np.all(np.isfinite(Ms)) and np.all(np.isfinite(ys))):
+        # the brackets overflowed (extreme mass ratios, very high dimensions): no solution in
+        # double precision; flagged as singular (and unstable: nothing can be said)
+        return np.full((3, n_f), np.nan), np.inf, False, False, True
     A = slice(0, n_f)
     BC = slice(n_f, 3 * n_f)
     out = np.full(3 * n_f, np.nan)
@@ -393,6 +398,7 @@ def sonine_solution(mixture: Mixture, order: int, *, reference: str = "maxwellia
     if reference not in REFERENCES:
         raise ValueError(f"reference must be one of {', '.join(map(repr, REFERENCES))}, "
                          f"got {reference!r}")
+    check_quadrature_dimension(mixture)
     _check_cost(mixture, int(order), reference)
     shape = mixture.shape
     flat = Mixture(*(np.reshape(v, -1) for v in mixture.as_dict().values()))
@@ -405,10 +411,12 @@ def sonine_solution(mixture: Mixture, order: int, *, reference: str = "maxwellia
     cond = np.full(n, np.nan)
     flags = np.zeros(n, dtype=np.int64)
     for p in range(n):
-        sys_ = _point_system(flat[p], states[p], order, reference)
-        scaled, cond[p], st_a, st_bc, sing = _solve_point(sys_.M, sys_.y, sys_.scale,
-                                                          float(flat.x_1[p]))
-        amps[p] = scaled @ sys_.transform.T
+        # overflow at extreme parameters ends in a non-finite system, flagged as singular
+        with np.errstate(all="ignore"):
+            sys_ = _point_system(flat[p], states[p], order, reference)
+            scaled, cond[p], st_a, st_bc, sing = _solve_point(sys_.M, sys_.y, sys_.scale,
+                                                              float(flat.x_1[p]))
+            amps[p] = scaled @ sys_.transform.T
         flags[p] = ((0 if st_bc else FLAG_UNSTABLE) | (0 if st_a else FLAG_UNSTABLE_DIFFUSION)
                     | (FLAG_SINGULAR if (sing or cond[p] > MAX_CONDITION) else 0))
     near = np.nonzero((flat.x_2 > 0) & (flat.x_2 < _NEAR_PURE))[0]
