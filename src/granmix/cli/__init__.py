@@ -14,8 +14,8 @@ traceback reaches the user (unless ``granmix --debug ...``). Every failure is on
 
 * 2: bad input or environment: a bad option or parameter, memory exhausted (MemoryError), a
   file that cannot be written or read (the path and the reason, e.g. ``error: cannot write
-  results/x.json: Permission denied``; full disk, missing or read-only folder), a corrupt or
-  foreign checkpoint;
+  results/x.json: Permission denied``; full disk, missing or read-only folder), a checkpoint
+  of another run (damaged run files are recomputed, :mod:`granmix.dsmc.study`);
 * 3: a DSMC run that finished but is not converged;
 * 130: interrupted (Ctrl-C; an interrupted write leaves the old file as it was);
 * 1: anything else, a bug: ``error: internal error (<type>: <message>); rerun with --debug
