@@ -138,3 +138,19 @@ def test_a_run_beyond_the_collision_limit_is_refused_before_it_starts(kw, name):
         policy.plan_run(SELF, "mixture", (0, 1), particles=500, pilot=FIXED_PILOT, **kw)
     plan = policy.plan_run(SELF, "mixture", (0, 1), particles=500, pilot=FIXED_PILOT)
     assert 0 < plan.choices["collisions_estimate"] < 1e9
+
+
+def test_a_user_sample_interval_that_would_sample_without_end_is_refused():
+    with pytest.raises(ParameterError, match=r"^sample_interval: a block of .* has 2e\+301 "
+                                             r"samples, more than 1e\+05"):
+        policy.plan_run(SELF, "mixture", (0, 1), particles=500, pilot=FIXED_PILOT,
+                        block_length=20.0, sample_interval=1e-300)
+
+
+def test_the_pilot_transient_is_capped_at_the_pilot_time_limit(monkeypatch):
+    """A species that hardly collides would need s = 20/nu_min: the pilot stops at
+    MAX_PILOT_TIME and says so."""
+    monkeypatch.setattr(policy, "MAX_PILOT_TIME", 4.0)
+    p = policy.run_pilot(SELF, "mixture", (0, 1), seed=1, particles=500)
+    assert p.reduced_time < 10 * policy.MAX_PILOT_TIME  # was 20 collisions per particle
+    assert any("the pilot stops at s = 4" in note for note in p.notes)

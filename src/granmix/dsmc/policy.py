@@ -78,6 +78,8 @@ HCS_MIN_BLOCK_LENGTH = 20.0
 #: sampling: 0.5/nu_0 unless a block would have more than MAX_SAMPLES samples
 SAMPLE_INTERVAL = 0.5
 MAX_SAMPLES = 800
+#: the most samples per block a user's --sample-interval may ask for
+MAX_USER_SAMPLES = 100_000
 #: the pilot gives up (and says so) beyond this reduced time
 MAX_PILOT_TIME = 20_000.0
 #: time="real": zeta* L above this cannot be run in double precision (run.REAL_TIME_FLOOR)
@@ -178,7 +180,10 @@ def run_pilot(mixture: Mixture, scheme: str, tagged: Sequence[int] | None, *, se
     notes: list[str] = []
     s_hist: list[float] = []
     y_hist: dict[str, list[float]] = {}
-    target = s_min
+    target = min(s_min, MAX_PILOT_TIME)  # a species that hardly collides: capped, noted
+    if s_min > MAX_PILOT_TIME:
+        notes.append(f"20 collisions per particle of the least-colliding species take "
+                     f"s = {s_min:.3g}; the pilot stops at s = {MAX_PILOT_TIME:g}")
     taus: dict[str, float | None] = {}
     while True:
         while not s_hist or s_hist[-1] < target - 1e-9:
@@ -346,6 +351,12 @@ def plan_run(mixture: Mixture, scheme: str, tagged: Sequence[int] | None, *, par
             dt = SAMPLE_INTERVAL * math.ceil(K / MAX_SAMPLES)
             K = 4 * math.ceil(L / (4 * dt) - 1e-9)
         L, dt_src = K * dt, "policy"
+    if L / dt > MAX_USER_SAMPLES:
+        name = "sample_interval" if dt_src == "user" else "block_length"
+        raise ParameterError(
+            f"{name}: a block of {L:.4g}/nu_0 sampled every {dt:.4g}/nu_0 has {L / dt:.3g} "
+            f"samples, more than {MAX_USER_SAMPLES:.0e} (each costs a pass over every "
+            "particle); use a larger --sample-interval or a shorter --block-length")
     choices["block_length"] = {"value": L, "source": src}
     choices["sample_interval"] = {"value": dt, "source": dt_src}
     choices["window"] = {"value": [L / 2, L], "halves_compared": [[L / 2, 3 * L / 4],
