@@ -81,7 +81,11 @@ FIXED = [
     ["coefficients", "--order", "40"],
     ["coefficients", "--order", "1000"],
     ["coefficients", *GRID_9E6],
-    ["coefficients", *GRID_9E6, "--format", "csv", "--output", "grid.csv"],
+    # streamed in constant memory (~215 MB): 3e5 rows here, within the time limit (the 9e6
+    # rows of the issue stream in 494 s and 216 MB under a 4 GB address-space limit, closing
+    # note of issue 14; tests/test_resources.py checks the memory is constant)
+    ["coefficients", "--alpha", "0.5:1:600", "--mass-ratio", "0.5:2:500", "--format", "csv",
+     "--output", "grid.csv"],
     ["dsmc", "hcs", "--particles", "10000000000", "--quiet"],
     ["dsmc", "hcs", "--particles", "1e10", "--quiet"],
     ["dsmc", "hcs", "--pilot-particles", "10000000000", "--quiet"],
@@ -134,8 +138,11 @@ FIXED = [
     ["dsmc", "hcs", *TINY, "--out", "r1"],
     ["dsmc", "self-diffusion", *TINY, "--out", "r2", "--dimension", "2"],
     ["dsmc", "tracer-diffusion", *TINY, "--out", "r3", "--mass-ratio", "1e6"],
-    ["dsmc", "tracer-diffusion", *TINY, "--out", "r4", "--mass-ratio", "1e-6",
-     "--diameter-ratio", "1e3"],
+    # omega = 1e3: the gas hardly collides (nu_2/nu_0 ~ 4e-6), so a transient of 1 collision
+    # per particle of that species is s = 2.5e5, a legitimate ~10 min run; 0 keeps the
+    # extreme kernel path within the time limit
+    ["dsmc", "tracer-diffusion", *TINY, "--transient", "0", "--out", "r4", "--mass-ratio",
+     "1e-6", "--diameter-ratio", "1e3"],
     ["dsmc", "hcs", *TINY, "--out", "r5", "--resume"],
     ["dsmc", "hcs", "--particles", "1", "--quiet"],
     ["dsmc", "hcs", "--block-length", "inf", "--quiet"],
