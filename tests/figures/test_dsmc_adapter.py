@@ -213,3 +213,22 @@ def test_a_stale_point_is_reported_kept_and_not_used(tmp_path, monkeypatch):
     assert stale.exists()
     assert "1 stale stored point(s) kept, not used" in dp.describe_run("quick")
     assert dp.stale_entries(_req(alpha_12=0.9), tmp_path) == []  # other physics: not stale
+
+
+@pytest.mark.parametrize("text", ["[1]", '"x"', "null", "3", '{"key": 1, "run_length": 5}'])
+def test_valid_json_that_is_not_a_record_is_ignored(tmp_path, text):
+    req = _req()
+    for name in (f"{req.key()}.json", "other.json"):
+        path = tmp_path / "dsmc" / name
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(text)
+    assert dp.read_cached(tmp_path, req) is None
+    assert dp.stale_entries(req, tmp_path) == []
+
+
+def test_a_stale_record_with_a_damaged_run_length_is_still_reported(tmp_path):
+    req = _req()
+    path = tmp_path / "dsmc" / "old.json"
+    dp.atomic_write_json(path, {"key": "old", "request": dp.asdict(req), "run_length": 5})
+    [entry] = dp.stale_entries(req, tmp_path)
+    assert entry["path"] == str(path) and entry["policy_version"] is None

@@ -174,7 +174,8 @@ def use_shipped(enabled: bool) -> None:
 def _read_point(path: Path, req: DSMCRequest, source: str) -> DSMCPoint | None:
     try:
         payload = json.loads(path.read_text())
-        if payload.get("key") != req.key() or payload.get("request") != asdict(req):
+        if not isinstance(payload, dict) or payload.get("key") != req.key() \
+                or payload.get("request") != asdict(req):
             return None
         return DSMCPoint(float(payload["value"]), float(payload["error"]), payload["request"],
                          float(payload["wall_s"]), source,
@@ -258,9 +259,11 @@ def stale_entries(req: DSMCRequest, cache_dir: Path | None = None) -> list[dict]
                 continue
             if (isinstance(payload, dict) and payload.get("request") == want
                     and payload.get("key") != key):
+                run_length = payload.get("run_length")
                 out.append({"path": str(path),
-                            "policy_version": payload.get("policy_version", payload.get(
-                                "run_length", {}).get("policy_version")),
+                            "policy_version": payload.get("policy_version", (
+                                run_length.get("policy_version")
+                                if isinstance(run_length, dict) else None)),
                             "cache_version": payload.get("cache_version"),
                             "value": payload.get("value"), "error": payload.get("error")})
     return out
@@ -348,7 +351,8 @@ def measure_hcs_cumulants(mixture, particles: int, replicas: int = 2,
     if path is not None and path.exists():
         try:
             payload = json.loads(path.read_text())
-            if payload.get("key") == key:
+            if isinstance(payload, dict) and payload.get("key") == key \
+                    and isinstance(payload.get("result"), dict):
                 return payload["result"]
         except (OSError, ValueError):
             pass
