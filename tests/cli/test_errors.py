@@ -216,3 +216,26 @@ def test_a_read_only_folder_is_one_line(sandbox, args, message):
     assert "Traceback" not in proc.stdout + proc.stderr
     assert proc.stderr.strip().splitlines()[-1] == message.format(ro=ro), proc.stderr
     assert not os.path.exists("/nonexistent")
+
+
+def test_a_read_only_install_without_a_writable_home_still_runs(tmp_path):
+    """Package folder read-only (a system-wide install), HOME not writable: numba's
+    ``cache=True`` raised a RuntimeError traceback at import, before main() could report;
+    the kernels now send the cache to a per-user folder in the temporary directory."""
+    copy = tmp_path / "src"
+    shutil.copytree(SRC, copy, ignore=shutil.ignore_patterns("__pycache__", "*.nbi", "*.nbc"))
+    for p in [copy, *copy.rglob("*")]:
+        p.chmod(0o555 if p.is_dir() else 0o444)
+    tmp_path.chmod(0o755)
+    env = {k: v for k, v in os.environ.items() if k != "NUMBA_CACHE_DIR"}
+    env.update(PYTHONPATH=str(copy), HOME="/nonexistent")
+    try:
+        done = subprocess.run(_unprivileged([sys.executable, "-m", "granmix", "coefficients",
+                                             "--alpha", "0.8", "--format", "csv"]),
+                              env=env, cwd=tmp_path, capture_output=True, text=True,
+                              timeout=300)
+    finally:
+        for p in [copy, *copy.rglob("*")]:
+            p.chmod(0o755 if p.is_dir() else 0o644)
+    assert done.returncode == 0, done.stderr[-600:]
+    assert "Traceback" not in done.stderr and done.stdout.startswith("dimension,")
