@@ -1,5 +1,7 @@
 """Shared fixtures: reproducible random parameter sets covering the supported range."""
 
+import os
+
 import numpy as np
 import pytest
 
@@ -20,6 +22,17 @@ def random_mixtures(seed: int, n: int, dimension: int, *, alpha_min: float = 0.3
         rng.uniform(alpha_min, 1.0, n),
         rng.uniform(alpha_min, 1.0, n),
     )
+
+
+@pytest.fixture(params=[0o022, 0o077, 0o002], ids=["umask022", "umask077", "umask002"])
+def umask(request):
+    """The process umask set to 022, 077 and 002 for the test (restored after): file-mode
+    tests of every writer (tests/test_io.py, figures, DSMC run files, --output)."""
+    old = os.umask(request.param)
+    try:
+        yield request.param
+    finally:
+        os.umask(old)
 
 
 @pytest.fixture(params=[2, 3], ids=["d2", "d3"])

@@ -28,15 +28,6 @@ WRITERS = {
 }
 
 
-@pytest.fixture(params=[0o022, 0o077, 0o002], ids=["umask022", "umask077", "umask002"])
-def umask(request):
-    old = os.umask(request.param)
-    try:
-        yield request.param
-    finally:
-        os.umask(old)
-
-
 def _mode(path):
     return stat.S_IMODE(os.stat(path).st_mode)
 

@@ -116,16 +116,11 @@ def test_a_closed_pipe_ends_quietly():
     assert err == "" and proc.returncode in (0, 1), (proc.returncode, err)
 
 
-@pytest.mark.parametrize("mask", [0o022, 0o077])
 @pytest.mark.parametrize("fmt", ["json", "csv"])
-def test_output_files_have_the_mode_of_open(tmp_path, mask, fmt, capsys):
-    old = os.umask(mask)
-    try:
-        assert main(["coefficients", "--format", fmt, "--output",
-                     str(tmp_path / f"x.{fmt}")]) == 0
-    finally:
-        os.umask(old)
-    assert stat.S_IMODE((tmp_path / f"x.{fmt}").stat().st_mode) == 0o666 & ~mask
+def test_output_files_have_the_mode_of_open(tmp_path, umask, fmt, capsys):
+    assert main(["coefficients", "--format", fmt, "--output",
+                 str(tmp_path / f"x.{fmt}")]) == 0
+    assert stat.S_IMODE((tmp_path / f"x.{fmt}").stat().st_mode) == 0o666 & ~umask
 
 
 # ------------------------------------------------------------------ a resumed DSMC run

@@ -111,19 +111,15 @@ def test_a_corrupt_plan_json_gives_no_pilot(tmp_path, text):
     assert read_pilot(path, "k") is None
 
 
-@pytest.mark.parametrize("mask", [0o022, 0o077])
-def test_run_files_have_the_mode_of_open(tmp_path, mask):
+def test_run_files_have_the_mode_of_open(tmp_path, umask):
     """plan.json, result.json, series.npz, replicas and checkpoints (a tiny run)."""
     from granmix.dsmc.study import plan_measurement, run_measurement
 
-    old = os.umask(mask)
-    try:
-        plan = plan_measurement("hcs", MIX, particles=300, replicas=1, seed=1, blocks=2,
-                                block_length=1.0, transient=1.0)
-        run_measurement("hcs", plan, replicas=1, out=tmp_path / "run", workers=1)
-        cp = _partial_checkpoint(tmp_path / "run" / "checkpoints" / "c.npz")
-    finally:
-        os.umask(old)
+    mask = umask
+    plan = plan_measurement("hcs", MIX, particles=300, replicas=1, seed=1, blocks=2,
+                            block_length=1.0, transient=1.0)
+    run_measurement("hcs", plan, replicas=1, out=tmp_path / "run", workers=1)
+    cp = _partial_checkpoint(tmp_path / "run" / "checkpoints" / "c.npz")
     files = [p for p in (tmp_path / "run").rglob("*") if p.is_file()]
     names = {p.name for p in files}
     assert {"plan.json", "result.json", "series.npz", "c.npz"} <= names

@@ -1,7 +1,6 @@
 """Every file of ``granmix reproduce`` (PNG, PDF, CSV, timings.json, index.html) and of the
 phase diagram is written atomically with the mode of an ordinary new file under the umask."""
 
-import os
 import stat
 
 import pytest
@@ -9,15 +8,6 @@ import pytest
 from granmix.figures.phase import write_phase_diagram
 from granmix.figures.reproduce import reproduce
 from granmix.mixture import ParameterError
-
-
-@pytest.fixture(params=[0o022, 0o077], ids=["umask022", "umask077"])
-def umask(request):
-    old = os.umask(request.param)
-    try:
-        yield request.param
-    finally:
-        os.umask(old)
 
 
 def _modes(folder):
