@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import contextlib
 import csv
-import io
 import json
 import math
 import re
@@ -184,22 +183,26 @@ def output_options(func: Callable) -> Callable:
              "(one table of all columns), json or csv (stable field names)")(func)
 
 
+def _select(rows: list[dict], names: list[str]) -> list[dict]:
+    """:func:`granmix.tables.select_columns` with its error as a ``--columns`` usage error."""
+    try:
+        return select_columns(rows, names)
+    except ParameterError as exc:
+        raise click.UsageError(f"--columns: {exc}") from None
+
+
 def emit(rows: list[dict], fmt: str, title: str, *, columns: str | None = None,
          output: str | None = None) -> None:
     """Write ``rows`` in format ``fmt`` to standard output or atomically to the file
     ``output``; ``columns`` is the text of ``--columns`` (comma-separated field names)."""
     if columns is not None:
-        try:
-            rows = select_columns(rows, columns.split(","))
-        except ParameterError as exc:
-            raise click.UsageError(f"--columns: {exc}") from None
+        rows = _select(rows, columns.split(","))
     fold = columns is None
     if output:
-        from ..io import atomic_write_text
+        from ..io import atomic_write_stream
 
-        buf = io.StringIO()
-        write_rows(rows, fmt, buf, title, fold_constants=fold)
-        atomic_write_text(output, buf.getvalue())
+        atomic_write_stream(output, lambda stream: write_rows(rows, fmt, stream, title,
+                                                              fold_constants=fold))
         click.echo(f"wrote {len(rows)} row(s) to {output}", err=True)
     else:
         write_rows(rows, fmt, sys.stdout, title, fold_constants=fold)
@@ -238,12 +241,7 @@ def emit_grid(grid: ParameterGrid, make_rows: Callable[[Mixture], list[dict]], f
                 warnings.simplefilter("always", RuntimeWarning)
                 rows = make_rows(mixture)
             _tally(caught, totals)
-            if names is not None:
-                try:
-                    rows = select_columns(rows, names)
-                except ParameterError as exc:
-                    raise click.UsageError(f"--columns: {exc}") from None
-            yield rows
+            yield rows if names is None else _select(rows, names)
 
     if output:
         from ..io import atomic_write_stream
