@@ -27,7 +27,8 @@ from typing import Any
 import numpy as np
 
 __all__ = ["atomic_write_text", "atomic_write_json", "atomic_write_npz", "atomic_write_stream",
-           "atomic_write_bytes", "to_jsonable", "WriteError", "file_mode", "make_folder"]
+           "atomic_write_bytes", "to_jsonable", "WriteError", "file_mode", "make_folder",
+           "use_writable_numba_cache"]
 
 
 class WriteError(OSError):
@@ -180,3 +181,24 @@ def to_jsonable(obj: Any) -> Any:
         f = float(obj)
         return None if (f != f or f in (float("inf"), float("-inf"))) else f
     return obj
+
+
+def use_writable_numba_cache(module_file: str) -> None:
+    """Give numba a writable cache folder before it is imported (call it at the top of a
+    module of ``njit(cache=True)`` kernels, with that module's ``__file__``).
+
+    With the package folder read-only (a system-wide install) and no writable ``~/.cache``,
+    ``njit(cache=True)`` raises at import, before the command line can report anything. Then
+    the cache goes to a per-user folder in the temporary directory (``NUMBA_CACHE_DIR``, if
+    set, is kept)."""
+    if os.environ.get("NUMBA_CACHE_DIR"):
+        return
+    here = os.path.dirname(os.path.abspath(module_file))
+    in_tree = os.path.join(here, "__pycache__")
+    user = os.path.join(os.path.expanduser("~"), ".cache")
+    for folder in (in_tree, here, user, os.path.expanduser("~")):
+        if os.path.isdir(folder) and os.access(folder, os.W_OK | os.X_OK):
+            return
+    uid = os.getuid() if hasattr(os, "getuid") else "user"
+    os.environ["NUMBA_CACHE_DIR"] = os.path.join(tempfile.gettempdir(),
+                                                 f"granmix-numba-cache-{uid}")

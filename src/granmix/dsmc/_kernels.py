@@ -111,29 +111,9 @@ mapping).
 
 from __future__ import annotations
 
-import os
-import tempfile
+from ..io import use_writable_numba_cache
 
-
-def _writable_cache_dir() -> None:
-    """Give numba a writable cache folder before it is imported: with the package folder
-    read-only (a system-wide install) and no writable ``~/.cache``, ``njit(cache=True)``
-    raises at import, before the command line can report anything. Then the cache goes to a
-    per-user folder in the temporary directory (``NUMBA_CACHE_DIR``, if set, is kept)."""
-    if os.environ.get("NUMBA_CACHE_DIR"):
-        return
-    here = os.path.dirname(os.path.abspath(__file__))
-    in_tree = os.path.join(here, "__pycache__")
-    user = os.path.join(os.path.expanduser("~"), ".cache")
-    for folder in (in_tree, here, user, os.path.expanduser("~")):
-        if os.path.isdir(folder) and os.access(folder, os.W_OK | os.X_OK):
-            return
-    uid = os.getuid() if hasattr(os, "getuid") else "user"
-    os.environ["NUMBA_CACHE_DIR"] = os.path.join(tempfile.gettempdir(),
-                                                 f"granmix-numba-cache-{uid}")
-
-
-_writable_cache_dir()
+use_writable_numba_cache(__file__)
 
 import numpy as np  # noqa: E402  (numba reads NUMBA_CACHE_DIR when it is imported)
 from numba import config, njit  # noqa: E402
