@@ -31,6 +31,7 @@ from .collision import CollisionFrequencies, collision_frequencies
 from .hcs import HomogeneousCoolingState, homogeneous_cooling_state
 from .sonine import (
     FLAG_NEGATIVE_D,
+    FLAG_NOT_CONVERGED,
     FLAG_SINGULAR,
     FLAG_UNSTABLE,
     FLAG_UNSTABLE_DIFFUSION,
@@ -56,6 +57,11 @@ FLAG_MEANINGS = {
     ),
     FLAG_SINGULAR: "second Sonine: the 9x9 system (a28) is numerically singular",
     FLAG_NEGATIVE_D: "D* <= 0: outside the domain where the Navier-Stokes mass flux is diffusive",
+    FLAG_NOT_CONVERGED: (
+        "converged solution: the speed grid did not reach its tolerance (the results still "
+        "changed when the speed range was widened to its limit, or Newton's method for the "
+        "HCS did not converge): no number is given"
+    ),
 }
 
 #: points per block in the vectorized evaluation (bounds the memory of the 9x9 stacks)
@@ -69,7 +75,8 @@ class DiffusionCoefficients:
     Attributes
     ----------
     mixture : the input :class:`~granmix.mixture.Mixture`.
-    order : 1 (first Sonine, eqs. 3.25-3.27) or 2 (second Sonine, eqs. a28-a31).
+    order : N (1: first Sonine, eqs. 3.25-3.27; 2: second Sonine, eqs. a28-a31; N >= 3: the
+        order-N solution) or ``"converged"`` (:mod:`granmix.theory.converged`).
     D_star, D_p_star, D_prime_star : D*, D_p*, D'* of eq. (3.23).
     thermal_diffusion_factor : Lambda = D'*/(x_1 x_2 D*), eq. (6.3) (limit at x_i = 0).
     sonine : dict of the finite second-Sonine amplitudes x_1 a_12*, x_2 a_22*, x_1 b_12*,
@@ -84,7 +91,8 @@ class DiffusionCoefficients:
     flags : int bit mask per point (0 = valid); meanings in :data:`FLAG_MEANINGS`. Flagged
         points are NaN and a RuntimeWarning names the reason.
     reference : ``"maxwellian"`` or ``"hcs_cumulants"``, the reference distributions of the
-        expansion (:func:`granmix.theory.sonine_n.sonine_solution`).
+        expansion (:func:`granmix.theory.sonine_n.sonine_solution`); ``"converged"`` for the
+        converged solution, whose reference is the converged HCS itself.
     condition : the order-N solution's condition number per point (None for the closed
         forms, which do not assemble that system).
     amplitudes : the order-N solution's Laguerre amplitudes, shape (*mixture.shape, 3, 2N-1)
@@ -93,7 +101,7 @@ class DiffusionCoefficients:
     """
 
     mixture: Mixture
-    order: int
+    order: int | str
     D_star: np.ndarray
     D_p_star: np.ndarray
     D_prime_star: np.ndarray
@@ -232,11 +240,12 @@ def _apply_validity(x1, d, dp, dprime, dprime_red, stable_a, stable_bc, singular
 
 def diffusion_coefficients(
     mixture: Mixture,
-    order: int = 2,
+    order: int | str = 2,
     *,
     reference: str = "maxwellian",
     hcs: HomogeneousCoolingState | None = None,
     frequencies: CollisionFrequencies | None = None,
+    resolution: int | None = None,
 ) -> DiffusionCoefficients:
     """D*, D_p*, D'* and Lambda in the N-th Sonine approximation: the one entry point.
 
@@ -250,7 +259,10 @@ def diffusion_coefficients(
         (eqs. 3.25-3.27 and a28-a31, corrected: docs/errata.md), fully vectorized; N >= 3 is
         the order-N Galerkin solution with exactly integrated collision brackets
         (:func:`granmix.theory.sonine_n.sonine_solution`, point by point), which equals the
-        closed forms at N = 1, 2 to round-off.
+        closed forms at N = 1, 2 to round-off. ``"converged"``: the numerically exact solution
+        of the HCS and of eqs. (3.5)-(3.7) on a speed grid, converged in its resolution
+        (:func:`granmix.theory.converged.converged_solution`, docs/converged.md); its ``hcs``
+        is the converged HCS (T_1/T_2, zeta*, a_2,i).
     reference
         ``"maxwellian"`` (the paper's f_{i,M}, eq. 3.14) or ``"hcs_cumulants"`` (the HCS
         distributions with their fourth cumulants; every order from the order-N solution,
@@ -260,6 +272,10 @@ def diffusion_coefficients(
         (to evaluate several orders without solving the HCS twice); used where the method
         needs them (the order-N solution takes ``hcs`` as its result's HCS and needs no
         frequencies). Only with the Maxwellian reference.
+    resolution
+        Only for ``order="converged"``: the resolution level (default
+        :data:`granmix.theory.converged.DEFAULT_LEVEL`; each level doubles the grid and every
+        quadrature).
 
     Points outside the domain of the theory are NaN, flagged in ``flags`` and reported by a
     RuntimeWarning (:data:`FLAG_MEANINGS`).
@@ -275,13 +291,22 @@ def diffusion_coefficients(
     """
     from .sonine_n import REFERENCES
 
+    if not isinstance(mixture, Mixture):
+        raise TypeError(f"mixture must be a granmix.Mixture, got {type(mixture).__name__}")
+    if isinstance(order, str) and order == "converged":
+        if hcs is not None or frequencies is not None or reference != "maxwellian":
+            raise ValueError("order='converged' solves its own HCS: hcs, frequencies and "
+                             "reference do not apply")
+        from .converged import DEFAULT_LEVEL, converged_solution
+
+        return converged_solution(mixture, DEFAULT_LEVEL if resolution is None else resolution)
+    if resolution is not None:
+        raise ValueError("resolution applies only to order='converged'")
     if isinstance(order, bool) or not isinstance(order, (int, np.integer)) or order < 1:
-        raise ValueError(f"order must be an integer >= 1, got {order!r}")
+        raise ValueError(f"order must be an integer >= 1 or 'converged', got {order!r}")
     if reference not in REFERENCES:
         raise ValueError(f"reference must be one of {', '.join(map(repr, REFERENCES))}, "
                          f"got {reference!r}")
-    if not isinstance(mixture, Mixture):
-        raise TypeError(f"mixture must be a granmix.Mixture, got {type(mixture).__name__}")
     if reference != "maxwellian" and (hcs is not None or frequencies is not None):
         raise ValueError("hcs and frequencies are the Maxwellian HCS and frequencies; they do "
                          f"not apply to reference={reference!r}")

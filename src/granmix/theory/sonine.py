@@ -40,6 +40,7 @@ from .hcs import HomogeneousCoolingState
 __all__ = [
     "UNKNOWNS",
     "FLAG_UNSTABLE",
+    "FLAG_NOT_CONVERGED",
     "FLAG_SINGULAR",
     "FLAG_NEGATIVE_D",
     "FLAG_UNSTABLE_DIFFUSION",
@@ -74,6 +75,9 @@ FLAG_SINGULAR = 2
 FLAG_NEGATIVE_D = 4
 #: flag bit: the mutual-diffusion (a) moment equations are unstable: D* is undefined
 FLAG_UNSTABLE_DIFFUSION = 8
+#: flag bit (converged solution only): the speed-grid solution did not reach its tolerance
+#: (Newton's method for the HCS, or the grid cut-off at the largest allowed speed)
+FLAG_NOT_CONVERGED = 16
 
 _A = [0, 3, 4]  # a-unknowns: -D*, x1 a12*, x2 a22*
 _B = [1, 5, 6]  # b-unknowns

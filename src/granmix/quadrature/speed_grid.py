@@ -1,0 +1,189 @@
+r"""Collision integrals on a speed grid: cubic B-splines of speed and their weak-form tables.
+
+The converged solution (:mod:`granmix.theory.converged`, docs/converged.md) represents every
+isotropic function of species i (the HCS distribution phi_i) and every scalar factor h of a
+vector function **V** h(V) (the Chapman-Enskog unknowns of eqs. 3.5-3.7) as a combination of
+cubic B-splines B_a(v) of the speed on [0, v_max,i], uniform knots, clamped at both ends
+(:class:`SpeedBasis`). Unlike a Sonine (polynomial times Maxwellian) basis, it follows any
+smooth shape, the exponential high-energy tails of the HCS and of the Chapman-Enskog
+solutions included, and it converges as the knots are refined.
+
+All collision integrals are the weak-form tables of :mod:`granmix.quadrature._speed_kernels`
+(T0 for J_ij[phi_i, phi_j] against isotropic test functions; T1a, T1b for the linearized
+operator acting on a vector perturbation of particle 1 or of particle 2), by product Gauss
+quadrature of the pre-collision pair (speeds v_1, v_2, their relative angle) and of the
+impact direction. Every quadrature is refined together with the knots
+(:class:`Resolution`), so that "doubling the resolution" refines everything at once.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cached_property
+from math import gamma, pi
+
+import numpy as np
+from scipy.interpolate import BSpline
+
+from . import _speed_kernels
+
+__all__ = ["Resolution", "SpeedBasis", "CollisionTables", "collision_tables", "sphere_area"]
+
+
+def sphere_area(dimension: int) -> float:
+    """|S^{n-1}| = 2 pi^{n/2}/Gamma(n/2) of the unit sphere in n = ``dimension`` dimensions
+    (2 for n = 1: the two points +-1)."""
+    return 2 * pi ** (dimension / 2) / gamma(dimension / 2)
+
+
+@dataclass(frozen=True)
+class Resolution:
+    """Discretization of the converged solution; ``level`` doubles everything per step.
+
+    intervals: knot intervals of each species' B-spline basis; outer: Gauss points per knot
+    interval for the speed integrals; pair, impact, azimuth: Gauss points for the relative
+    angle of the pair, the impact parameter and the azimuth of the impact direction.
+    """
+
+    intervals: int
+    outer: int
+    pair: int
+    impact: int
+    azimuth: int
+
+    @classmethod
+    def level(cls, level: int) -> Resolution:
+        """Level 0: 24 intervals; each level doubles every count (level 1 is the default)."""
+        if isinstance(level, bool) or not isinstance(level, (int, np.integer)) or level < 0:
+            raise ValueError(f"resolution level must be an integer >= 0, got {level!r}")
+        f = 2 ** int(level)
+        return cls(intervals=24 * f, outer=4, pair=8 * f, impact=6 * f, azimuth=6 * f)
+
+
+@dataclass(frozen=True)
+class SpeedBasis:
+    """Cubic B-splines on uniform clamped knots of speed v in [0, v_max].
+
+    ``scale`` is the thermal speed of the species used to place the grid (v = scale * c);
+    ``c_max`` the cut-off in that unit. Outer quadrature: ``outer`` Gauss points per knot
+    interval, weights including the radial measure v^{d-1} dv (times |S^{d-1}| gives dV).
+    """
+
+    dimension: int
+    scale: float
+    c_max: float
+    intervals: int
+    outer: int
+
+    @property
+    def v_max(self) -> float:
+        return self.scale * self.c_max
+
+    @property
+    def h(self) -> float:
+        return self.v_max / self.intervals
+
+    @property
+    def size(self) -> int:
+        return self.intervals + 3
+
+    @cached_property
+    def knots(self) -> np.ndarray:
+        inner = np.linspace(0.0, self.v_max, self.intervals + 1)
+        return np.concatenate([[0.0] * 3, inner, [self.v_max] * 3])
+
+    @cached_property
+    def nodes(self) -> tuple[np.ndarray, np.ndarray]:
+        """Outer Gauss nodes v_p and weights w_p v_p^{d-1} (radial measure)."""
+        x, w = np.polynomial.legendre.leggauss(self.outer)
+        left = np.arange(self.intervals) * self.h
+        v = (left[:, None] + 0.5 * self.h * (x[None, :] + 1)).ravel()
+        wv = np.tile(0.5 * self.h * w, self.intervals) * v ** (self.dimension - 1)
+        return v, wv
+
+    @cached_property
+    def sparse_values(self) -> tuple[np.ndarray, np.ndarray]:
+        """(first index, 4 values) of the B-splines at the outer nodes."""
+        return _speed_kernels.basis_at(self.nodes[0], self.knots, self.h, self.intervals)
+
+    def design(self, v: np.ndarray, derivative: int = 0) -> np.ndarray:
+        """Dense matrix B_a^{(derivative)}(v) (rows: v, columns: a); zero beyond v_max."""
+        v = np.asarray(v, dtype=float)
+        inside = (v >= 0) & (v <= self.v_max)
+        out = np.zeros((v.size, self.size))
+        coef = np.eye(self.size)
+        spline = BSpline(self.knots, coef, 3, extrapolate=False)
+        if derivative:
+            spline = spline.derivative(derivative)
+        vals = spline(np.clip(v[inside], 0.0, self.v_max))
+        out[inside] = np.nan_to_num(vals)
+        return out
+
+    @cached_property
+    def at_nodes(self) -> tuple[np.ndarray, np.ndarray]:
+        """B_a(v_p) and B_a'(v_p) at the outer nodes (dense)."""
+        v = self.nodes[0]
+        return self.design(v), self.design(v, 1)
+
+    def integrate(self, values: np.ndarray) -> np.ndarray:
+        """int F(V) dV of an isotropic F given at the outer nodes (last axis)."""
+        return sphere_area(self.dimension) * (values @ self.nodes[1])
+
+    def fit(self, function) -> np.ndarray:
+        """B-spline coefficients of the L2 projection (weight v^{d-1}) of ``function(v)``."""
+        v, w = self.nodes
+        E = self.at_nodes[0]
+        gram = E.T @ (w[:, None] * E)
+        return np.linalg.solve(gram, E.T @ (w * function(v)))
+
+
+@dataclass(frozen=True)
+class CollisionTables:
+    """Weak-form tables of J_ij for one ordered pair (arrays (K_i, K_j, K_i): trial on
+    particle 1, trial on particle 2, test), in units of sigma_ij = 1 (multiply by
+    sigma_ij^{d-1}) and unit densities: t0 (isotropic), t1a (vector perturbation of
+    particle 1), t1b (vector perturbation of particle 2), as in :mod:`._speed_kernels`."""
+
+    t0: np.ndarray
+    t1a: np.ndarray
+    t1b: np.ndarray
+
+
+#: d = 2 has no azimuth (two impact sides), so its pair angle, where the integrand is least
+#: smooth (g = |v_1 - v_2| at theta = 0), gets this many times more nodes at the same cost
+_PAIR_FACTOR_2D = 4
+
+
+def _angular_rules(d: int, res: Resolution):
+    x, w = np.polynomial.legendre.leggauss(res.pair * (_PAIR_FACTOR_2D if d == 2 else 1))
+    pair_x, pair_w = 0.5 * (x + 1), 0.5 * w
+    xs, ws = np.polynomial.legendre.leggauss(res.impact)
+    if d == 3:
+        s = 0.5 * (xs + 1)
+        sig_s, sig_c, sig_w = s, np.sqrt(1 - s * s), 0.5 * ws
+        xf, wf = np.polynomial.legendre.leggauss(res.azimuth)
+        phi_c = np.cos(0.5 * pi * (xf + 1))
+        phi_w = 2 * (0.5 * pi * wf)  # [0, pi], twice (the azimuth is symmetric)
+    else:
+        chi = 0.25 * pi * (xs + 1)
+        sig_s, sig_c, sig_w = np.cos(chi), np.sin(chi), 0.25 * pi * ws
+        phi_c, phi_w = np.array([1.0, -1.0]), np.array([1.0, 1.0])
+    return pair_x, pair_w, sig_s, sig_c, sig_w, phi_c, phi_w
+
+
+def collision_tables(kappa: float, basis_i: SpeedBasis, basis_j: SpeedBasis,
+                     resolution: Resolution) -> CollisionTables:
+    """The three weak-form tables of J_ij (kappa = mu_ji (1 + alpha_ij)) on the two bases."""
+    d = basis_i.dimension
+    if d not in (2, 3) or basis_j.dimension != d:
+        raise ValueError(f"the speed-grid tables are implemented for d = 2 and 3, got {d}")
+    v1, w1 = basis_i.nodes
+    v2, w2 = basis_j.nodes
+    idx1, val1 = basis_i.sparse_values
+    idx2, val2 = basis_j.sparse_values
+    rules = _angular_rules(d, resolution)
+    t0, t1a, t1b = _speed_kernels.pair_tables(
+        d, float(kappa), v1, w1, idx1, val1, basis_i.size, v2, w2, idx2, val2, basis_j.size,
+        basis_i.knots, basis_i.h, basis_i.intervals, *rules)
+    factor = sphere_area(d) * sphere_area(d - 1)
+    return CollisionTables(t0 * factor, t1a * factor, t1b * factor)

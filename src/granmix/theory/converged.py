@@ -1,0 +1,538 @@
+r"""The converged solution: the HCS and the diffusion integral equations solved on a speed grid.
+
+``diffusion_coefficients(mixture, order="converged")`` (docs/converged.md). Every distribution
+and every Chapman-Enskog unknown is a cubic B-spline expansion in the speed of its species
+(:class:`granmix.quadrature.speed_grid.SpeedBasis`), and the equations are projected on the
+same B-splines (Galerkin). No polynomial-times-Maxwellian ansatz is made, so the exponential
+high-energy tails of the HCS and of the solutions of eqs. (3.5)-(3.7) are followed, and the
+answer converges as the grid is refined (:class:`granmix.quadrature.speed_grid.Resolution`).
+
+1. **HCS** (nonlinear; nothing is linearized in a_2). In units n = T = 1 (masses m_i = mu_ij,
+   sigma_12 = 1: :func:`granmix.quadrature.brackets.pair_geometry`), f_i^(0) = x_i phi_i with
+   int phi_i = 1 solves the scaled stationary Boltzmann equation (eq. 2.1 in the HCS)
+
+   .. math:: \tfrac12\zeta\,\partial_{\mathbf v}\cdot(\mathbf v f_i) = \sum_j J_{ij}[f_i, f_j],
+
+   with sum_i x_i m_i <v^2>_i / d = 1. Weak form on the test functions psi_k:
+   -(zeta/2) int v psi_k' phi_i = sum_j x_j sigma_ij^{d-1} T0_ij[phi_i, phi_j]_k. Newton's method
+   in (phi_1, phi_2, zeta) from the Maxwellian HCS (eqs. b12-b13); gamma_i = T_i/T, zeta*, and
+   a_{2,i} are moments of the solution. The x_1-derivatives of phi_i and zeta (the source of
+   eq. 3.11 and d zeta/d x_1 of eq. 3.5) come from implicit differentiation of the same
+   residual.
+2. **Diffusion** (linear). Each unknown is **V** h(V). The operator -zeta(T d_T + p d_p) of
+   eqs. (3.5)-(3.7), with the extra -2 zeta (3.6) and -zeta/2 (3.7), acts on a family that
+   scales as T^b at fixed p (b_A = 0, b_B = b_C = -1, beyond the velocity scaling
+   T^{-d/2} F(V/sqrt T)) as e_F zeta X + (zeta/2)(V . d_V) X, e_A = d/2, e_B = d/2 - 1,
+   e_C = (d + 1)/2. The linearized operators (3.9)-(3.10) are the tables T1a, T1b; the sources
+   (3.11)-(3.13) use the converged phi_i and d phi_i/d x_1. B_i and C_i are solved as
+   x_i Y_i (finite in the tracer limits); the constraint j_1 = -j_2
+   (sum_i m_i int V . X_i = 0) closes each family.
+3. D*, D_p*, D'* = -(m_1 nu_0/d) int V . X_1 (eqs. 3.2-3.4, 3.23); Lambda = D'*/(x_1 x_2 D*)
+   (eq. 6.3), from species 2's flux (j_1 = -j_2) where x_1 > 1/2, so that both tracer
+   limits are taken without a 0/0.
+
+The speed range is chosen a posteriori: the point is solved on a first range and again on
+ranges 1.5 times wider until two successive solutions agree to :data:`CUTOFF_TOLERANCE`
+(:func:`_cutoff_change`), up to :data:`MAX_CUTOFF` thermal speeds (beyond, the point is
+flagged :data:`~granmix.theory.sonine.FLAG_NOT_CONVERGED` and its coefficients are NaN). A
+heavy, hot tracer needs it: its Chapman-Enskog solution decays much more slowly than its
+loss rate suggests (collisions with light particles change its velocity little), and a
+range of 7 thermal speeds puts D* of the mu = 5 tracer of Fig. 3 4 % too high.
+"""
+
+from __future__ import annotations
+
+import os
+import warnings
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass
+from math import gamma as gamma_function
+
+import numpy as np
+
+from ..mixture import Mixture
+from ..quadrature.brackets import nu_0, pair_geometry
+from ..quadrature.speed_grid import Resolution, SpeedBasis, collision_tables, sphere_area
+from .diffusion import DiffusionCoefficients
+from .hcs import HomogeneousCoolingState, homogeneous_cooling_state
+from .sonine import (
+    FLAG_NEGATIVE_D,
+    FLAG_NOT_CONVERGED,
+    FLAG_UNSTABLE,
+    FLAG_UNSTABLE_DIFFUSION,
+)
+
+__all__ = ["converged_solution", "ConvergedPoint", "solve_point", "DEFAULT_LEVEL",
+           "HCS_TOLERANCE", "CUTOFF_TOLERANCE", "MAX_CUTOFF"]
+
+#: resolution level of :func:`converged_solution` (:meth:`Resolution.level`); level 1
+#: doubles every count of the grid and of the quadratures (docs/converged.md: the table)
+DEFAULT_LEVEL = 0
+#: Newton's method stops when the change of zeta/nu_0 and the relative change of phi_i are
+#: below this
+HCS_TOLERANCE = 1e-12
+#: a point is accepted when extending every speed range by 1.5 changes each result by less
+#: than this (relative; see :func:`_cutoff_change`)
+CUTOFF_TOLERANCE = 1e-5
+#: largest speed range, in thermal speeds of the species (c = v/v_i)
+MAX_CUTOFF = 40.0
+#: knot spacing in c = v/v_i at level 0 (halved per level)
+_BASE_SPACING = 1.0 / 3.0
+#: first cut-off: the larger of the Gaussian cut-off and 40 decays of exp(-lambda v)
+_C_GAUSS = 6.5
+_TAIL_DECADES = 40.0
+_GROWTH = 1.5
+_E = {"A": 0.0, "B": -1.0, "C": 0.5}  # e_F - d/2
+
+
+@dataclass
+class ConvergedPoint:
+    """The speed-grid solution of one scalar point (units n = T = 1 of ``pair_geometry``).
+
+    phi, d_phi: B-spline coefficients of phi_i and of d phi_i/d x_1 in ``bases``; zeta,
+    d_zeta: zeta and d zeta/d x_1 (not reduced); gamma: T_i/T; a2: fourth cumulants; the
+    reduced coefficients of eq. (3.23); flags (bits of FLAG_MEANINGS); diagnostics:
+    Newton iterations and residual, the Galerkin residual of the diffusion systems (relative),
+    the relative change of the results when the speed ranges were last widened
+    (:func:`_cutoff_change`) and the speed range of each species (in thermal speeds).
+    """
+
+    bases: tuple[SpeedBasis, SpeedBasis]
+    phi: tuple[np.ndarray, np.ndarray]
+    d_phi: tuple[np.ndarray, np.ndarray]
+    zeta: float
+    d_zeta: float
+    nu0: float
+    gamma: tuple[float, float]
+    d_gamma: tuple[float, float]
+    a2: tuple[float, float]
+    d_a2: tuple[float, float]
+    D_star: float
+    D_p_star: float
+    D_prime_star: float
+    thermal_diffusion_factor: float
+    flags: int
+    hcs_iterations: int
+    hcs_residual: float
+    diffusion_residual: float
+    cutoff_change: float
+    cutoff: tuple[float, float]
+
+    def distribution(self, species: int, v: np.ndarray) -> np.ndarray:
+        """phi_i(v) (normalized to 1; units n = T = 1), zero beyond the grid."""
+        return self.bases[species].design(np.asarray(v, dtype=float).ravel()) @ self.phi[species]
+
+
+def _first_cutoffs(geom, gamma_m, zeta_m) -> list[float]:
+    """First cut-off (thermal speeds): Gaussian, or 40 decays of the loss-rate tail
+    exp(-lambda_i v), lambda_i = 2 beta_d sum_j x_j sigma_ij^{d-1}/zeta (the balance of the
+    drift (zeta/2) v d_v and the loss rate beta_d sum_j n_j sigma_ij^{d-1} v at large v)."""
+    d = geom.dimension
+    beta = np.pi ** ((d - 1) / 2) / gamma_function((d + 1) / 2)
+    out = []
+    for i in (0, 1):
+        scale = np.sqrt(2 * gamma_m[i] / geom.mass[i])
+        loss = 2 * beta * sum(geom.x[j] * geom.sigma[(i, j)] ** (d - 1) for j in (0, 1))
+        c_tail = _TAIL_DECADES * max(zeta_m, 0.0) / (loss * scale)
+        out.append(min(MAX_CUTOFF, max(_C_GAUSS, c_tail)))
+    return out
+
+
+def _bases(geom, gamma_m, cutoffs, level) -> tuple[SpeedBasis, SpeedBasis]:
+    res = Resolution.level(level)
+    spacing = _BASE_SPACING * Resolution.level(0).intervals / res.intervals
+    out = []
+    for i in (0, 1):
+        scale = float(np.sqrt(2 * gamma_m[i] / geom.mass[i]))
+        intervals = int(np.ceil(cutoffs[i] / spacing - 1e-9))
+        out.append(SpeedBasis(geom.dimension, scale, intervals * spacing, intervals, res.outer))
+    return out[0], out[1]
+
+
+def _threads() -> int:
+    return max(1, min(4, os.cpu_count() or 1))
+
+
+class _Operators:
+    """Tables and one-particle matrices of one point (both species, all ordered pairs)."""
+
+    def __init__(self, geom, bases, level):
+        d = geom.dimension
+        self.d = d
+        self.geom = geom
+        self.bases = bases
+        res = Resolution.level(level)
+        pairs = [(i, j) for i in (0, 1) for j in (0, 1)]
+
+        def table(pair):
+            i, j = pair
+            kappa = geom.mass[j] / (geom.mass[i] + geom.mass[j]) * (1 + geom.alpha[(i, j)])
+            return collision_tables(kappa, bases[i], bases[j], res)
+
+        with ThreadPoolExecutor(_threads()) as pool:  # the kernel releases the GIL
+            done = list(pool.map(table, pairs))
+        self.tables = {}
+        for (i, j), t in zip(pairs, done):
+            w = geom.sigma[(i, j)] ** (d - 1)
+            self.tables[i, j] = (w * t.t0, w * t.t1a, w * t.t1b)
+        self.one = []
+        for b in bases:
+            v, wv = b.nodes
+            E, Ed = b.at_nodes
+            wV = sphere_area(d) * wv  # dV weights
+            self.one.append(dict(
+                v=v, wV=wV, E=E, Ed=Ed,
+                mass=E.T @ wV,                                    # int B_a dV
+                energy=(v * v * wV) @ E,                          # int v^2 B_a dV
+                drift=-0.5 * (Ed * (v * wV)[:, None]).T @ E,      # -1/2 int v psi_k' B_a
+                gram1=(E * (v * v * wV / d)[:, None]).T @ E,      # (1/d) int v^2 psi_k B_a
+                vderiv1=(E * (v ** 3 * wV / d)[:, None]).T @ Ed,  # (1/d) int v^3 psi_k B_a'
+            ))
+
+    # ---------------------------------------------------------------- HCS
+    def hcs_residual(self, u, zeta, x):
+        m = self.geom.mass
+        out = []
+        for i in (0, 1):
+            r = zeta * (self.one[i]["drift"] @ u[i])
+            for j in (0, 1):
+                r = r - x[j] * np.einsum("abk,a,b->k", self.tables[i, j][0], u[i], u[j])
+            out.append(r)
+        cons = [self.one[0]["mass"] @ u[0] - 1.0, self.one[1]["mass"] @ u[1] - 1.0,
+                sum(x[i] * m[i] * (self.one[i]["energy"] @ u[i]) for i in (0, 1)) / self.d - 1.0]
+        return np.concatenate(out + [np.array(cons)])
+
+    def hcs_jacobian(self, u, zeta, x):
+        K = [b.size for b in self.bases]
+        J = np.zeros((K[0] + K[1] + 3, K[0] + K[1] + 1))
+        off = (0, K[0])
+        for i in (0, 1):
+            rows = slice(off[i], off[i] + K[i])
+            J[rows, off[i]:off[i] + K[i]] += zeta * self.one[i]["drift"]
+            J[rows, -1] = self.one[i]["drift"] @ u[i]
+            for j in (0, 1):
+                t0 = self.tables[i, j][0]
+                J[rows, off[i]:off[i] + K[i]] -= x[j] * np.einsum("abk,b->ka", t0, u[j])
+                J[rows, off[j]:off[j] + K[j]] -= x[j] * np.einsum("abk,a->kb", t0, u[i])
+        r0 = K[0] + K[1]
+        m = self.geom.mass
+        J[r0, :K[0]] = self.one[0]["mass"]
+        J[r0 + 1, K[0]:-1] = self.one[1]["mass"]
+        J[r0 + 2, :K[0]] = x[0] * m[0] * self.one[0]["energy"] / self.d
+        J[r0 + 2, K[0]:-1] = x[1] * m[1] * self.one[1]["energy"] / self.d
+        return J
+
+    def solve_hcs(self, u, zeta, x, zeta_unit, max_iter=30):
+        K0 = self.bases[0].size
+        converged = False
+        it = 0
+        while it < max_iter:
+            it += 1
+            R = self.hcs_residual(u, zeta, x)
+            J = self.hcs_jacobian(u, zeta, x)
+            step = np.linalg.lstsq(J, -R, rcond=None)[0]
+            u = (u[0] + step[:K0], u[1] + step[K0:-1])
+            zeta = zeta + step[-1]
+            change = max(abs(step[-1]) / zeta_unit,
+                         np.max(np.abs(step[:K0])) / np.max(np.abs(u[0])),
+                         np.max(np.abs(step[K0:-1])) / np.max(np.abs(u[1])))
+            if not np.isfinite(change):
+                break
+            if change < HCS_TOLERANCE:
+                converged = True
+                break
+        R = self.hcs_residual(u, zeta, x)
+        return u, zeta, it, float(np.max(np.abs(R))), converged
+
+    def hcs_x_derivative(self, u, zeta, x):
+        """d(phi_1, phi_2, zeta)/d x_1 along the HCS (implicit differentiation)."""
+        J = self.hcs_jacobian(u, zeta, x)
+        # the residual is linear in (x_1, x_2): its x_1-derivative is a difference
+        dR = self.hcs_residual(u, zeta, (1.0, 0.0)) - self.hcs_residual(u, zeta, (0.0, 1.0))
+        dz = np.linalg.lstsq(J, -dR, rcond=None)[0]
+        K0 = self.bases[0].size
+        return (dz[:K0], dz[K0:-1]), float(dz[-1])
+
+    # ---------------------------------------------------------------- diffusion
+    def _collision_blocks(self, u, x, scaled):
+        """L_i X_i + M_i X_j in the test rows of species i (for the scaled families B, C the
+        rows are divided by x_i and the unknowns are Y_i = X_i/x_i)."""
+        blocks = {}
+        for i in (0, 1):
+            j = 1 - i
+            t_ii, t_ij = self.tables[i, i], self.tables[i, j]
+            # L_i X = -(x_i J_ii[phi_i, X] + x_i J_ii[X, phi_i] + x_j J_ij[X, phi_j]), (3.9)
+            blocks[i, i] = -(x[i] * np.einsum("abk,a->kb", t_ii[2], u[i])
+                             + x[i] * np.einsum("abk,b->ka", t_ii[1], u[i])
+                             + x[j] * np.einsum("abk,b->ka", t_ij[1], u[j]))
+            # M_i X_j = -x_i J_ij[phi_i, X_j], (3.10); scaled: X_j = x_j Y_j, row over x_i
+            blocks[i, j] = -(x[j] if scaled else x[i]) * np.einsum("abk,a->kb", t_ij[2], u[i])
+        return blocks
+
+    def _cooling(self, i, e, zeta):
+        """e zeta X + (zeta/2)(V . d_V) X for X = V h: (zeta/d) int v^2 psi_k [(e + 1/2) h
+        + (v/2) h'] dV."""
+        o = self.one[i]
+        return zeta * ((e + 0.5) * o["gram1"] + 0.5 * o["vderiv1"])
+
+    def diffusion_systems(self, u, du, zeta, dzeta, x):
+        """The (B, C) system and a function giving the A system for given (B, C)."""
+        d = self.d
+        m = self.geom.mass
+        rho = x[0] * m[0] + x[1] * m[1]
+        K = [b.size for b in self.bases]
+        off = (0, K[0])
+        n = K[0] + K[1]
+        one = self.one
+        phi_n = [one[i]["E"] @ u[i] for i in (0, 1)]
+        dphi_n = [one[i]["Ed"] @ u[i] for i in (0, 1)]
+        dxphi_n = [one[i]["E"] @ du[i] for i in (0, 1)]
+        sign = (1.0, -1.0)
+
+        def project(i, s):  # (1/d) int v^2 psi_k s(v) dV
+            o = one[i]
+            return o["E"].T @ (o["v"] ** 2 * o["wV"] / d * s)
+
+        def sl(f, i):
+            return slice(f * n + off[i], f * n + off[i] + K[i])
+
+        blocks = self._collision_blocks(u, x, scaled=True)
+        M = np.zeros((2 * n + 2, 2 * n))
+        y = np.zeros(2 * n + 2)
+        for f, fam in enumerate("BC"):
+            for i in (0, 1):
+                j = 1 - i
+                r = sl(f, i)
+                M[r, sl(f, i)] += blocks[i, i] + self._cooling(i, d / 2 + _E[fam], zeta)
+                M[r, sl(f, j)] += blocks[i, j]
+                G = one[i]["gram1"]
+                if fam == "B":  # + (T zeta/p) C on the right of (3.6); source (3.12)
+                    M[r, sl(1, i)] += -zeta * G
+                    src = -(phi_n[i] + dphi_n[i] / (rho * one[i]["v"]))
+                else:  # - (p zeta/2T) B on the right of (3.7); source (3.13)
+                    M[r, sl(0, i)] += 0.5 * zeta * G
+                    src = (1 + d / 2) * phi_n[i] + 0.5 * one[i]["v"] * dphi_n[i]
+                y[r] = project(i, src)
+                # j_1 = -j_2: sum_i m_i x_i int v^2 h_i dV = 0
+                M[2 * n + f, sl(f, i)] = x[i] * m[i] * one[i]["energy"]
+        blocks_a = self._collision_blocks(u, x, scaled=False)
+        Ma = np.zeros((n + 1, n))
+        ya = np.zeros(n + 1)
+        for i in (0, 1):
+            j = 1 - i
+            r = sl(0, i)
+            Ma[r, sl(0, i)] += blocks_a[i, i] + self._cooling(i, d / 2, zeta)
+            Ma[r, sl(0, j)] += blocks_a[i, j]
+            ya[r] = project(i, -(sign[i] * phi_n[i] + x[i] * dxphi_n[i]))  # source (3.11)
+            Ma[n, sl(0, i)] = m[i] * one[i]["energy"]
+
+        def a_system(yb, yc):  # + zeta' (p B + T C) = zeta' x_i (Y_B + Y_C) on the right
+            yy = ya.copy()
+            for i in (0, 1):
+                r = sl(0, i)
+                yy[r] += dzeta * x[i] * (one[i]["gram1"] @ (yb[r] + yc[r]))
+            return Ma, yy
+
+        gram = np.zeros((n, n))
+        for i in (0, 1):
+            gram[sl(0, i), sl(0, i)] = one[i]["gram1"]
+        return M, y, a_system, gram
+
+
+def _lstsq(M, y):
+    """Least-squares solution of a consistent system (rows normalized) and its relative
+    residual."""
+    rs = np.linalg.norm(M, axis=1)
+    rs[rs == 0] = 1.0
+    z = np.linalg.lstsq(M / rs[:, None], y / rs, rcond=None)[0]
+    scale = max(float(np.max(np.abs(y / rs))), 1e-300)
+    return z, float(np.max(np.abs((M @ z - y) / rs))) / scale
+
+
+def _stable(op, gram, momentum_rates) -> bool:
+    """All eigenvalues of gram^{-1} op have a positive real part, except the momentum modes
+    (eigenvalues near ``momentum_rates``), which the constraint j_1 = -j_2 removes."""
+    ev = np.linalg.eigvals(np.linalg.solve(gram, op))
+    keep = np.ones(ev.size, dtype=bool)
+    for rate in momentum_rates:
+        k = np.argmin(np.where(keep, np.abs(ev - rate), np.inf))
+        keep[k] = False
+    return bool(np.all(ev[keep].real > 0))
+
+
+def _cutoff_change(a: ConvergedPoint, b: ConvergedPoint) -> float:
+    """Largest relative change between two solutions of one point: D*, gamma_i, zeta* (over
+    nu_0) relative to themselves; D_p*, D'* relative to max(|value|, 10^-2 D*); Lambda to
+    max(|value|, 0.1); a_{2,i} to max(|value|, 10^-2). Coefficients that are NaN in both
+    (unstable) are skipped."""
+    D = abs(b.D_star) if np.isfinite(b.D_star) else 1.0
+    pairs = [(a.D_star, b.D_star, D), (a.D_p_star, b.D_p_star, max(abs(b.D_p_star), 1e-2 * D)),
+             (a.D_prime_star, b.D_prime_star, max(abs(b.D_prime_star), 1e-2 * D)),
+             (a.thermal_diffusion_factor, b.thermal_diffusion_factor,
+              max(abs(b.thermal_diffusion_factor), 1e-1)),
+             (a.gamma[0], b.gamma[0], b.gamma[0]), (a.gamma[1], b.gamma[1], b.gamma[1]),
+             (a.zeta / a.nu0, b.zeta / b.nu0, 1.0),
+             (a.a2[0], b.a2[0], max(abs(b.a2[0]), 1e-2)),
+             (a.a2[1], b.a2[1], max(abs(b.a2[1]), 1e-2))]
+    out = 0.0
+    for u, w, scale in pairs:
+        if np.isnan(u) and np.isnan(w):
+            continue
+        change = abs(u - w) / scale
+        out = max(out, change if np.isfinite(change) else np.inf)
+    return out
+
+
+def solve_point(mixture: Mixture, level: int = DEFAULT_LEVEL) -> ConvergedPoint:
+    """The converged HCS and diffusion coefficients of one scalar point (module docstring)."""
+    if mixture.shape != ():
+        raise ValueError("solve_point takes one parameter point (a scalar Mixture)")
+    Resolution.level(level)  # validates
+    d = int(mixture.dimension)
+    if d not in (2, 3):
+        raise ValueError(f"the converged solution is implemented for d = 2 and 3, got d = {d}")
+    h_m = homogeneous_cooling_state(mixture)
+    geom = pair_geometry(mixture, float(h_m.temperature_ratio))
+    nu = nu_0(geom)
+    gamma_m = geom.temperature
+    zeta_m = float(h_m.zeta_star) * nu
+    cutoffs = _first_cutoffs(geom, gamma_m, zeta_m)
+    p = _solve_on_grid(mixture, geom, nu, gamma_m, zeta_m, cutoffs, level)
+    while True:
+        if max(cutoffs) >= MAX_CUTOFF:
+            p.flags |= FLAG_NOT_CONVERGED
+            break
+        cutoffs = [min(MAX_CUTOFF, c * _GROWTH) for c in cutoffs]
+        wider = _solve_on_grid(mixture, geom, nu, gamma_m, zeta_m, cutoffs, level)
+        change = _cutoff_change(p, wider)
+        p = wider
+        p.cutoff_change = change
+        if change <= CUTOFF_TOLERANCE:
+            break
+    if p.flags & FLAG_NOT_CONVERGED:
+        p.D_star = p.D_p_star = p.D_prime_star = p.thermal_diffusion_factor = np.nan
+    return p
+
+
+def _solve_on_grid(mixture, geom, nu, gamma_m, zeta_m, cutoffs, level) -> ConvergedPoint:
+    d = geom.dimension
+    x, m = geom.x, geom.mass
+    bases = _bases(geom, gamma_m, cutoffs, level)
+    ops = _Operators(geom, bases, level)
+    u0 = tuple(b.fit(lambda v, i=i: (m[i] / (2 * np.pi * gamma_m[i])) ** (d / 2)
+                     * np.exp(-m[i] * v * v / (2 * gamma_m[i]))) for i, b in enumerate(bases))
+    u, zeta, iters, res_hcs, ok = ops.solve_hcs(u0, zeta_m, x, nu)
+    flags = 0 if ok else FLAG_NOT_CONVERGED
+    du, dzeta = ops.hcs_x_derivative(u, zeta, x)
+    M, y, a_system, gram = ops.diffusion_systems(u, du, zeta, dzeta, x)
+    n = gram.shape[0]
+    z_bc, res_bc = _lstsq(M, y)
+    yb, yc = z_bc[:n], z_bc[n:]
+    Ma, ya = a_system(yb, yc)
+    za, res_a = _lstsq(Ma, ya)
+    # stability of the normal solution (the Sonine tests' counterpart): the operators of
+    # the families without their momentum modes, eigenvalues (e_F - (d+1)/2) zeta
+    gram2 = np.block([[gram, np.zeros_like(gram)], [np.zeros_like(gram), gram]])
+    stable_bc = _stable(M[:2 * n], gram2, (-0.5 * zeta, -zeta))
+    stable_a = _stable(Ma[:n], gram, (-0.5 * zeta,))
+    x1, x2 = x
+    if not stable_bc:
+        flags |= FLAG_UNSTABLE
+    if not stable_a:
+        flags |= FLAG_UNSTABLE_DIFFUSION
+    K0 = bases[0].size
+
+    def moment(i, coef, power):
+        o = ops.one[i]
+        return float((o["v"] ** power * o["wV"]) @ (o["E"] @ coef))
+
+    gam = tuple(m[i] * moment(i, u[i], 2) / d for i in (0, 1))
+    dgam = tuple(m[i] * moment(i, du[i], 2) / d for i in (0, 1))
+    a2, da2 = [], []
+    for i in (0, 1):
+        c4 = (m[i] / (2 * gam[i])) ** 2 * moment(i, u[i], 4)
+        dc4 = (m[i] / 2) ** 2 * (moment(i, du[i], 4) / gam[i] ** 2
+                                 - 2 * moment(i, u[i], 4) * dgam[i] / gam[i] ** 3)
+        a2.append(4 * c4 / (d * (d + 2)) - 1)
+        da2.append(4 * dc4 / (d * (d + 2)))
+    flux = {fam: (ops.one[0]["energy"] @ z[:K0], ops.one[1]["energy"] @ z[K0:])
+            for fam, z in (("A", za), ("B", yb), ("C", yc))}
+    unit = m[0] * nu / d
+    D = -unit * flux["A"][0]
+    if x1 <= 0.5:
+        Dp, Dq = (-unit * x1 * flux[f][0] for f in "BC")
+        lam = -unit * flux["C"][0] / x2 / D
+    else:  # j_2 = -j_1: m_1 x_1 int V.Y_1 = -m_2 x_2 int V.Y_2
+        unit2 = m[1] * nu / d
+        Dp, Dq = (unit2 * x2 * flux[f][1] for f in "BC")
+        lam = unit2 * flux["C"][1] / x1 / D
+    if not stable_bc:
+        Dp = Dq = lam = np.nan
+        if 0 < x1 < 1:
+            D = np.nan
+    if not stable_a:
+        D = lam = np.nan
+    if np.isfinite(D) and not D > 0:
+        flags |= FLAG_NEGATIVE_D
+        D = lam = np.nan
+    return ConvergedPoint(
+        bases=bases, phi=u, d_phi=du, zeta=float(zeta), d_zeta=float(dzeta), nu0=float(nu),
+        gamma=gam, d_gamma=dgam, a2=(a2[0], a2[1]), d_a2=(da2[0], da2[1]), D_star=float(D),
+        D_p_star=float(Dp), D_prime_star=float(Dq), thermal_diffusion_factor=float(lam),
+        flags=flags, hcs_iterations=iters, hcs_residual=res_hcs,
+        diffusion_residual=max(res_bc, res_a), cutoff_change=np.nan,
+        cutoff=(bases[0].c_max, bases[1].c_max))
+
+
+def _hcs_of(points: list[ConvergedPoint], x1, shape, maxwellian) -> HomogeneousCoolingState:
+    def col(f):
+        return np.array([f(p) for p in points], dtype=float).reshape(shape)
+
+    g1, g2 = col(lambda p: p.gamma[0]), col(lambda p: p.gamma[1])
+    dg1, dg2 = col(lambda p: p.d_gamma[0]), col(lambda p: p.d_gamma[1])
+    return HomogeneousCoolingState(
+        temperature_ratio=g1 / g2,
+        gamma_1=g1,
+        gamma_2=g2,
+        zeta_star=col(lambda p: p.zeta / p.nu0),
+        dgamma_dx1=(dg1 * g2 - g1 * dg2) / g2 ** 2,
+        d_x1_gamma_1=g1 + x1 * dg1,
+        d_gamma_1_squared=2 * g1 * dg1,
+        d_gamma_2_squared=2 * g2 * dg2,
+        d_zeta_star=col(lambda p: p.d_zeta / p.nu0),
+        a2_1=col(lambda p: p.a2[0]),
+        a2_2=col(lambda p: p.a2[1]),
+        d_a2_1=col(lambda p: p.d_a2[0]),
+        d_a2_2=col(lambda p: p.d_a2[1]),
+        maxwellian_temperature_ratio=np.broadcast_to(maxwellian, shape).copy(),
+        d_gamma_1=dg1,
+        d_gamma_2=dg2,
+    )
+
+
+def converged_solution(mixture: Mixture, level: int = DEFAULT_LEVEL) -> DiffusionCoefficients:
+    """D*, D_p*, D'*, Lambda and the HCS of the converged solution, for any Mixture shape.
+
+    The method behind ``diffusion_coefficients(mixture, order="converged")`` (use that): the
+    result type :class:`~granmix.theory.diffusion.DiffusionCoefficients` with ``order``
+    ``"converged"``, ``reference`` ``"converged"`` and ``hcs`` the converged HCS (T_1/T_2,
+    zeta*, a_{2,i} and their x_1-derivatives; ``maxwellian_temperature_ratio`` for
+    comparison). Points are solved one by one (:func:`solve_point`); flags as for the
+    Sonine solutions, plus FLAG_NOT_CONVERGED where the grid or Newton's method did not reach
+    its tolerance (those coefficients are NaN).
+    """
+    shape = mixture.shape
+    flat = Mixture(*(np.reshape(v, -1) for v in mixture.as_dict().values()))
+    points = [solve_point(flat[k], level) for k in range(flat.size)]
+    flags = np.array([p.flags for p in points], dtype=np.int64).reshape(shape)
+    out = {k: np.array([getattr(p, k) for p in points], dtype=float).reshape(shape)
+           for k in ("D_star", "D_p_star", "D_prime_star", "thermal_diffusion_factor")}
+    maxwellian = homogeneous_cooling_state(mixture).temperature_ratio
+    hcs = _hcs_of(points, np.broadcast_to(mixture.x_1, shape), shape, maxwellian)
+    if np.any(flags):
+        warnings.warn(f"{int(np.count_nonzero(flags))} point(s) flagged in the converged "
+                      "solution (see FLAG_MEANINGS); affected coefficients are NaN",
+                      RuntimeWarning, stacklevel=2)
+    return DiffusionCoefficients(
+        mixture=mixture, order="converged", sonine={}, hcs=hcs, frequencies=None, flags=flags,
+        reference="converged", **out)
