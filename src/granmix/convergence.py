@@ -96,6 +96,7 @@ def convergence_table(mixture: Mixture, orders=range(1, 7), *,
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore", RuntimeWarning)
                 condition = sonine_solution(point, n, reference=reference).condition
+            assert condition is not None  # the order-N solution always reports it
         for f in fields:
             cols[f][k] = float(np.reshape(getattr(result, f), -1)[0])
         cols["condition"][k] = float(np.reshape(condition, -1)[0])

@@ -152,7 +152,8 @@ def atomic_write_json(path: str | os.PathLike, data: Any) -> Path:
 
 def atomic_write_npz(path: str | os.PathLike, **arrays: np.ndarray) -> Path:
     """Atomically write arrays with ``numpy.savez``."""
-    return _atomic(path, lambda fh: np.savez(fh, **arrays))
+    named: dict[str, Any] = dict(arrays)  # savez's keywords are the array names
+    return _atomic(path, lambda fh: np.savez(fh, **named))
 
 
 def to_jsonable(obj: Any) -> Any:

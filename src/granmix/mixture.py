@@ -20,6 +20,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 __all__ = ["Mixture", "ParameterError", "check_range", "check_dimension", "range_text",
            "format_value",
@@ -284,7 +285,8 @@ def _freeze(arr: np.ndarray) -> np.ndarray:
     return arr
 
 
-def collision_frequency_nu_0(dimension, number_density, temperature, mass_1, mass_2, sigma_12):
+def collision_frequency_nu_0(dimension: ArrayLike, number_density: Any, temperature: Any,
+                             mass_1: Any, mass_2: Any, sigma_12: Any) -> Any:
     r"""nu_0 of eq. (3.24), the collision frequency every reduced quantity is divided by:
 
     .. math:: \nu_0 = \sqrt{\pi}\, n\, \sigma_{12}^{d-1}\sqrt{2T\,\frac{m_1+m_2}{m_1 m_2}} .
@@ -298,7 +300,7 @@ def collision_frequency_nu_0(dimension, number_density, temperature, mass_1, mas
             * np.sqrt(2.0 * temperature * (mass_1 + mass_2) / (mass_1 * mass_2)))
 
 
-def partial_temperatures(mole_fraction, temperature_ratio):
+def partial_temperatures(mole_fraction: Any, temperature_ratio: Any) -> tuple[Any, Any]:
     r"""gamma_1 = T_1/T and gamma_2 = T_2/T from gamma = T_1/T_2, eq. (b14).
 
     T = x_1 T_1 + x_2 T_2 defines the mixture temperature; the one definition in granmix

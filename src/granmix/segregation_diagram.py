@@ -16,6 +16,7 @@ the Brazil-nut effect (BNE, large particles rise), Lambda < 0 the reverse effect
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import cast
 
 import contourpy
 import numpy as np
@@ -76,7 +77,8 @@ def phase_diagram(
     orders = tuple(int(o) for o in np.atleast_1d(orders))
     if not orders or any(o not in (1, 2) for o in orders):
         raise ParameterError(f"orders must be 1 and/or 2, got {orders!r}")
-    n_om, n_mu = (resolution, resolution) if np.isscalar(resolution) else resolution
+    n_om, n_mu = cast(tuple[int, int], (resolution, resolution) if np.isscalar(resolution)
+                      else resolution)
     if int(n_om) < 2 or int(n_mu) < 2:
         raise ParameterError(f"resolution must be at least 2 points per axis, got {resolution!r}")
     # the grid is solved whole: HCS, frequencies and the second-Sonine system (9 x 9) per

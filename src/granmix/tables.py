@@ -26,6 +26,7 @@ from __future__ import annotations
 import math
 from collections.abc import Iterable, Iterator, Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -153,7 +154,7 @@ def coefficient_rows(mixture: Mixture, orders: Sequence[int] = (1, 2), *,
     orders = tuple(int(o) for o in orders)
     if not orders or min(orders) < 1 or len(set(orders)) != len(orders):
         raise ParameterError(f"orders must be distinct integers >= 1, got {orders!r}")
-    hints = {}
+    hints: dict[str, Any] = {}
     if reference == "maxwellian":  # solve the HCS once for all orders
         h = homogeneous_cooling_state(mixture)
         hints = dict(hcs=h, frequencies=collision_frequencies(mixture, h.temperature_ratio))
@@ -164,8 +165,8 @@ def coefficient_rows(mixture: Mixture, orders: Sequence[int] = (1, 2), *,
     cols["temperature_ratio"] = hcs.temperature_ratio
     cols["zeta_star"] = hcs.zeta_star
     if reference != "maxwellian":
-        cols["a2_1"] = hcs.a2_1
-        cols["a2_2"] = hcs.a2_2
+        cols["a2_1"] = np.asarray(hcs.a2_1)
+        cols["a2_2"] = np.asarray(hcs.a2_2)
     for o, r in results.items():
         cols[f"D_star_{o}"] = r.D_star
         cols[f"D_p_star_{o}"] = r.D_p_star

@@ -37,6 +37,7 @@ from collections.abc import Sequence
 from dataclasses import asdict, dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 from scipy import stats
 
 from .run import ReplicaResult
@@ -79,7 +80,7 @@ class Estimate:
         return f"{self.value:{spec}} ± {self.error:.2g}"
 
 
-def block_estimate(values: np.ndarray) -> Estimate:
+def block_estimate(values: ArrayLike) -> Estimate:
     """Mean and standard error of independent block values (NaN error for fewer than 2)."""
     v = np.asarray(values, dtype=float).ravel()
     v = v[np.isfinite(v)]
@@ -91,7 +92,8 @@ def block_estimate(values: np.ndarray) -> Estimate:
 
 def lag1_correlation(per_replica_blocks: Sequence[np.ndarray]) -> float:
     """Correlation coefficient of consecutive block values (pooled over replicas)."""
-    x, y = [], []
+    x: list[float] = []
+    y: list[float] = []
     for v in per_replica_blocks:
         v = np.asarray(v, dtype=float)
         x.extend(v[:-1])

@@ -215,7 +215,9 @@ def run_pilot(mixture: Mixture, scheme: str, tagged: Sequence[int] | None, *, se
     vacf0 = float(block_start_vacf(sysm) @ weights)
     dt = SAMPLE_INTERVAL / 2
     S_v = max(2 * MIN_BLOCK_LENGTH, 2.0 * slowest)
-    lags, C, logT = [], [], []
+    lags: list[float] = []
+    C: list[float] = []
+    logT: list[np.ndarray] = []
     tau = None
     while True:
         while not lags or lags[-1] < S_v - 1e-9:
@@ -325,7 +327,8 @@ def plan_run(mixture: Mixture, scheme: str, tagged: Sequence[int] | None, *, par
                           progress=progress)
     counts = np.array(species_counts(mixture, scheme, int(particles)))
     nu_min = float(np.min(nominal_collision_frequency(mixture, scheme)[counts > 0]))
-    tau_v = None if tagged is None else pilot.correlation_time["value"]
+    tau_v = None if tagged is None or pilot.correlation_time is None else (
+        pilot.correlation_time["value"])
     tau_r = pilot.relaxation_time
     choices: dict = {}
     # block length and window

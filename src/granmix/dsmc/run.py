@@ -53,6 +53,7 @@ import math
 import os
 from collections.abc import Callable
 from dataclasses import asdict, dataclass, field
+from typing import Any
 
 import numpy as np
 from scipy.special import gammaln
@@ -519,7 +520,7 @@ class ReplicaResult:
 
     config: dict
     replica: int
-    species_counts: tuple[int, int]
+    species_counts: tuple[int, ...]  # per species (2)
     sample_s: np.ndarray
     msd: np.ndarray
     gk: np.ndarray
@@ -620,7 +621,8 @@ def run_replica(config: RunConfig, replica: int = 0, checkpoint: str | None = No
     K_s = config.samples_per_block
     total = config.blocks + 1
     series: dict[str, list] = {k: [] for k in _SERIES}
-    meta = {"fingerprint": config.fingerprint(), "replica": replica, "block": -1}
+    meta: dict[str, Any] = {"fingerprint": config.fingerprint(), "replica": replica,
+                            "block": -1}
     stored = (_load_checkpoint(checkpoint, config, replica)
               if resume and checkpoint and os.path.exists(checkpoint) else None)
     if stored is not None:
@@ -629,8 +631,8 @@ def run_replica(config: RunConfig, replica: int = 0, checkpoint: str | None = No
         sysm.P[:, :sysm.d] = arrays["velocities"]
         sysm.clock[K.S] = meta["s"]
         sysm.counts[:] = meta["counts"]
-        for k in _SERIES:
-            series[k] = list(arrays[k])
+        for name in _SERIES:
+            series[name] = list(arrays[name])
         # the stored velocities are already those of a block start: rebuild the derived state
         # exactly as start_block left it (scale 1.0 is exact), without rescaling again
         _restart_block(sysm, 1.0)

@@ -21,6 +21,7 @@ import hashlib
 import json
 import time
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -42,7 +43,7 @@ from .run import _ARRAY_FIELDS, ReplicaResult, RunConfig
 __all__ = ["COMMANDS", "ESTIMATORS", "command_mixture", "plan_measurement", "run_measurement",
            "summarize", "pilot_key", "read_pilot", "load_replica"]
 
-COMMANDS = {
+COMMANDS: dict[str, dict[str, Any]] = {
     "hcs": {"scheme": "mixture", "species": None, "default_x": 0.5},
     "self-diffusion": {"scheme": "mixture", "species": (0, 1), "default_x": 0.5},
     "tracer-diffusion": {"scheme": "tracer", "species": (0,), "default_x": 0.0},

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import warnings
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -24,7 +25,7 @@ from .dsmc_points import DSMCRequest, describe_run, measure_diffusion, scale_for
 ALPHA = 0.5
 
 #: case label -> (mixture, DSMC request fields or None); the DSMC run length is added later
-CASES = {
+CASES: dict[str, tuple[Mixture, dict[str, Any] | None]] = {
     "self d=2": (Mixture.create(2, 0.5, 1.0, 1.0, alpha=ALPHA),
                  dict(kind="self", dimension=2, alpha_11=ALPHA, alpha_22=ALPHA, alpha_12=ALPHA)),
     "self d=3": (Mixture.create(3, 0.5, 1.0, 1.0, alpha=ALPHA),

@@ -14,6 +14,7 @@ from __future__ import annotations
 import csv
 import io
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -24,8 +25,8 @@ from .base import FigureSpec, curve, image_format, put_curve, save_figure
 
 DIAMETER_RANGE = (1.0, 5.0)
 MASS_RANGE = (0.02, 10.0)
-FIG14 = {"alpha": 0.8, "mole_fractions": (0.1, 0.5)}
-FIG15 = {"mole_fraction": 0.7, "alphas": (0.9, 0.7, 0.5)}
+FIG14: dict[str, Any] = {"alpha": 0.8, "mole_fractions": (0.1, 0.5)}
+FIG15: dict[str, Any] = {"mole_fraction": 0.7, "alphas": (0.9, 0.7, 0.5)}
 
 
 def _store(data, key, diagram):

@@ -61,10 +61,10 @@ def compute(quick: bool, **_) -> dict:
         put_curve(data, f"fig10, x1={x1:g}", diameter_ratio=omega, mass_ratio=omega**3,
                   Lambda_2=second.Lambda, Lambda_1=first.Lambda)
     # Fig. 11
-    x1 = np.linspace(0.0, 1.0, n)
+    x1s = np.linspace(0.0, 1.0, n)
     for case, (a11, a22, a12) in RESTITUTION_CASES.items():
-        first, second = evaluate_both(Mixture(3, x1, 1.0, 1.0, a11, a22, a12))
-        put_curve(data, f"fig11, case {case}", x_1=x1, Lambda_1=first.Lambda,
+        first, second = evaluate_both(Mixture(3, x1s, 1.0, 1.0, a11, a22, a12))
+        put_curve(data, f"fig11, case {case}", x_1=x1s, Lambda_1=first.Lambda,
                   Lambda_2=second.Lambda)
         put_curve(data, f"fig11, case {case}, critical x_1", order=[1, 2],
                   x_1c=[critical_mole_fraction(case, 1), critical_mole_fraction(case, 2)])

@@ -10,6 +10,8 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import matplotlib
 
 matplotlib.use("Agg")
@@ -23,7 +25,7 @@ SINGLE = (3.4, 2.6)
 DOUBLE = (7.0, 2.7)
 
 #: label and line style of each approximation
-APPROXIMATIONS = {
+APPROXIMATIONS: dict[str, dict[str, Any]] = {
     "first": {"label": "first Sonine", "linestyle": (0, (5, 2.5)), "linewidth": 1.3},
     "modified": {"label": "modified first Sonine", "linestyle": (0, (1, 1.6)), "linewidth": 1.6},
     "second": {"label": "second Sonine", "linestyle": "-", "linewidth": 1.4},
@@ -32,7 +34,7 @@ APPROXIMATIONS = {
 #: colour cycle for the varied parameter (colour-blind friendly, Okabe-Ito)
 COLORS = ("#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#000000")
 
-RC = {
+RC: dict[Any, Any] = {  # matplotlib types the keys as a Literal of every rc name
     "font.size": 8.5,
     "axes.labelsize": 9,
     "axes.titlesize": 9,

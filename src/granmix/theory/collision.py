@@ -19,6 +19,7 @@ from __future__ import annotations
 from dataclasses import dataclass, fields
 
 import numpy as np
+from numpy.typing import ArrayLike
 from scipy.special import gamma as _Gamma
 
 from ..mixture import Mixture, partial_temperatures
@@ -84,21 +85,22 @@ class MixtureArrays:
             mixture.alpha_12,
         )
 
-    def with_x_1(self, x_1) -> MixtureArrays:
+    def with_x_1(self, x_1: np.ndarray) -> MixtureArrays:
         return MixtureArrays(self.d, x_1, self.mu_12, self.mu_21, self.s_1, self.s_2,
                              self.alpha_11, self.alpha_22, self.alpha_12)
 
 
-def _as_arrays(mixture) -> MixtureArrays:
+def _as_arrays(mixture: Mixture | MixtureArrays) -> MixtureArrays:
     return mixture if isinstance(mixture, MixtureArrays) else MixtureArrays.of(mixture)
 
 
-def _views(mixture, temperature_ratio) -> tuple[SpeciesView, SpeciesView]:
+def _views(mixture: Mixture | MixtureArrays,
+           temperature_ratio: ArrayLike) -> tuple[SpeciesView, SpeciesView]:
     p = _as_arrays(mixture)
     d = p.d
     x1 = p.x_1
     x2 = 1.0 - x1
-    gam = temperature_ratio
+    gam = np.asarray(temperature_ratio)
     g1, g2 = partial_temperatures(x1, gam)
     th1 = 1.0 / (g1 * p.mu_21)
     th2 = 1.0 / (g2 * p.mu_12)
@@ -108,12 +110,12 @@ def _views(mixture, temperature_ratio) -> tuple[SpeciesView, SpeciesView]:
     return one, two
 
 
-def _c(d):
+def _c(d: np.ndarray) -> np.ndarray:
     """pi^{d/2-1}/Gamma(d/2), the prefactor of (b1)-(b6)."""
     return np.pi ** (d / 2 - 1) / _Gamma(d / 2)
 
 
-def _partial_cooling_rate(s: SpeciesView):
+def _partial_cooling_rate(s: SpeciesView) -> np.ndarray:
     r"""zeta_i^* of eq. (b13), **corrected**: the printed (b13) is reduced by
     n sigma_12^{d-1} sqrt(2T(m_1+m_2)/(m_1 m_2)), without the sqrt(pi) of nu_0 (3.24);
     here it is divided by sqrt(pi) so that every frequency uses the same nu_0 (for equal
@@ -134,13 +136,15 @@ def _partial_cooling_rate(s: SpeciesView):
     return pre * (self_part + cross)
 
 
-def cooling_rates(mixture: Mixture, temperature_ratio):
+def cooling_rates(mixture: Mixture,
+                  temperature_ratio: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
     """Reduced partial cooling rates (zeta_1*, zeta_2*) of eq. (b13) (corrected), broadcast."""
     one, two = _views(mixture, temperature_ratio)
     return _partial_cooling_rate(one), _partial_cooling_rate(two)
 
 
-def auxiliary_polynomials(s: SpeciesView):
+def auxiliary_polynomials(
+        s: SpeciesView) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """The auxiliary polynomials A, B, E, F of eqs. (b8)-(b11) for species view ``s``."""
     d = s.d
     a = s.alpha_ij
@@ -220,7 +224,8 @@ class CollisionFrequencies:
         return {f.name: getattr(self, f.name) for f in fields(self)}
 
 
-def _species_frequencies(s: SpeciesView):
+def _species_frequencies(
+        s: SpeciesView) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """tau_ii, tau_ij, Delta_ij, nu_ii, nu_ij of eqs. (b2)-(b6) for one species view."""
     d = s.d
     c = _c(d)
@@ -249,7 +254,8 @@ def _species_frequencies(s: SpeciesView):
     return tau_ii, tau_ij_per_x_j, Delta, nu_ii, nu_ij_per_x_j
 
 
-def collision_frequencies(mixture, temperature_ratio) -> CollisionFrequencies:
+def collision_frequencies(mixture: Mixture | MixtureArrays,
+                          temperature_ratio: ArrayLike) -> CollisionFrequencies:
     """All reduced collision frequencies (b1)-(b13) at the temperature ratio gamma = T_1/T_2."""
     one, two = _views(mixture, temperature_ratio)
     d = one.d

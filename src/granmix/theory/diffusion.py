@@ -22,8 +22,10 @@ from __future__ import annotations
 
 import warnings
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..mixture import Mixture
 from ..resources import check_memory
@@ -98,8 +100,8 @@ class DiffusionCoefficients:
     D_p_star: np.ndarray
     D_prime_star: np.ndarray
     thermal_diffusion_factor: np.ndarray
-    sonine: dict
-    hcs: object
+    sonine: dict[str, np.ndarray]
+    hcs: HomogeneousCoolingState
     frequencies: CollisionFrequencies | None
     flags: np.ndarray
     reference: str = "maxwellian"
@@ -162,7 +164,7 @@ def _chunked(mixture: Mixture, order: int) -> DiffusionCoefficients:
     n = flat.size
     out: dict[str, np.ndarray] = {}
 
-    def store(prefix, obj, sl):
+    def store(prefix: str, obj: Any, sl: slice) -> None:
         items = obj.items() if isinstance(obj, dict) else (
             (k, getattr(obj, k)) for k in obj.__dataclass_fields__)
         for k, v in items:
@@ -182,7 +184,7 @@ def _chunked(mixture: Mixture, order: int) -> DiffusionCoefficients:
             store("hcs.", part.hcs, sl)
             store("freq.", part.frequencies, sl)
 
-    def pick(prefix):
+    def pick(prefix: str) -> dict[str, np.ndarray]:
         return {k[len(prefix):]: v.reshape(shape) for k, v in out.items() if k.startswith(prefix)}
 
     _warn_flags(out["flags"])
@@ -200,12 +202,14 @@ def _chunked(mixture: Mixture, order: int) -> DiffusionCoefficients:
     )
 
 
-def _lambda(d_prime_over_x1x2, d_star):
+def _lambda(d_prime_over_x1x2: np.ndarray, d_star: np.ndarray) -> np.ndarray:
     with np.errstate(divide="ignore", invalid="ignore"):
         return d_prime_over_x1x2 / d_star
 
 
-def _apply_validity(x1, d, dp, dprime, dprime_red, stable_a, stable_bc, singular):
+def _apply_validity(x1: np.ndarray, d: np.ndarray, dp: np.ndarray, dprime: np.ndarray,
+                    dprime_red: np.ndarray, stable_a: np.ndarray, stable_bc: np.ndarray,
+                    singular: np.ndarray) -> tuple[np.ndarray, ...]:
     """Flags and NaNs, one rule for both approximations (see :data:`FLAG_MEANINGS`).
 
     * singular: everything NaN;
@@ -358,7 +362,9 @@ _NEAR_PURE = 1e-6
 _TINY = 1e-150
 
 
-def _refine_near_pure_species_1(mixture, d, dp, dprime, lam, flags, sonine) -> None:
+def _refine_near_pure_species_1(mixture: Mixture, d: np.ndarray, dp: np.ndarray,
+                                dprime: np.ndarray, lam: np.ndarray, flags: np.ndarray,
+                                sonine: dict[str, np.ndarray]) -> None:
     """In place: for 0 < x_2 < 1e-6 use the exchanged mixture (D* symmetric, D_p*, D'* odd).
 
     Near x_1 = 1 the regular system yields D_p*, D'* = O(x_2) as differences of O(1) amplitudes
@@ -386,7 +392,8 @@ def _refine_near_pure_species_1(mixture, d, dp, dprime, lam, flags, sonine) -> N
         arr[where] = sign * value
 
 
-def _second_sonine_dprime_over_x1x2(mixture, dprime, stable_bc):
+def _second_sonine_dprime_over_x1x2(mixture: Mixture, dprime: np.ndarray,
+                                    stable_bc: np.ndarray) -> np.ndarray:
     """D'*/(x_1 x_2): a division inside (0, 1), the analytic tracer limit at x_1 = 0 and 1.
 
     At x_1 = 0 the limit comes from :func:`~granmix.theory.sonine.tracer_limit_thermal_diffusion`;
@@ -430,7 +437,8 @@ def evaluate_both(mixture: Mixture) -> tuple[DiffusionCoefficients, DiffusionCoe
     )
 
 
-def self_diffusion_coefficient(dimension, alpha, order: int = 2):
+def self_diffusion_coefficient(dimension: ArrayLike, alpha: ArrayLike,
+                               order: int = 2) -> np.ndarray:
     r"""Reduced self-diffusion coefficient D* of mechanically equivalent particles (any x_1).
 
     First Sonine, eq. (3.31):

@@ -20,6 +20,7 @@ evaluated by the complex-step method (exact to round-off, no finite-difference e
 from __future__ import annotations
 
 import warnings
+from collections.abc import Sequence
 from dataclasses import dataclass, fields
 
 import numpy as np
@@ -33,7 +34,7 @@ __all__ = ["HomogeneousCoolingState", "temperature_ratio", "homogeneous_cooling_
 _H = 1e-30  # complex-step size
 
 
-def _hcs_rates(params: MixtureArrays):
+def _hcs_rates(params: MixtureArrays) -> tuple[np.ndarray, ...]:
     """x_1-free parts (a_1, a_2, b_1, b_2, C_1, C_2) of the reduced HCS condition.
 
     A_1 = x_1 a_1, A_2 = x_2 a_2, B_1 = x_2 b_1, B_2 = x_1 b_2 (see :func:`_log_temperature_ratio`).
@@ -46,7 +47,8 @@ def _hcs_rates(params: MixtureArrays):
             0.5 * params.mu_21 * one_a, 0.5 * params.mu_12 * one_a)
 
 
-def _hcs_coefficients(params: MixtureArrays):
+def _hcs_coefficients(
+        params: MixtureArrays) -> tuple[tuple[np.ndarray, ...], tuple[np.ndarray, ...]]:
     """(A_1, A_2, B_1, B_2, C_1, C_2) of h(r), and their x_1-derivatives (C_i do not depend
     on x_1)."""
     a1, a2, b1, b2, C1, C2 = _hcs_rates(params)
@@ -55,7 +57,8 @@ def _hcs_coefficients(params: MixtureArrays):
     return (x1 * a1, x2 * a2, x2 * b1, x1 * b2, C1, C2), (a1, -a2, -b1, b2, C1, C2)
 
 
-def _h_and_slope(coef, log_r):
+def _h_and_slope(coef: Sequence[np.ndarray],
+                 log_r: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """h(r) and dh/d(ln r) for r = exp(log_r)."""
     A1, A2, B1, B2, C1, C2 = coef
     r = np.exp(log_r)
@@ -66,7 +69,8 @@ def _h_and_slope(coef, log_r):
     return h, r * dh_dr
 
 
-def _log_temperature_ratio(params: MixtureArrays, *, tol: float = 1e-12, max_iter: int = 200):
+def _log_temperature_ratio(params: MixtureArrays, *, tol: float = 1e-12,
+                           max_iter: int = 200) -> np.ndarray:
     r"""ln(gamma) of the HCS, solved in the reduced form h(r) = 0.
 
     Multiplying zeta_1* - zeta_2* of eq. (b13) by the positive factor
@@ -87,7 +91,7 @@ def _log_temperature_ratio(params: MixtureArrays, *, tol: float = 1e-12, max_ite
     coef = [np.asarray(c, dtype=float) for c in _hcs_coefficients(p)[0]]
     log_mu = np.log(p.mu_12 / p.mu_21)
 
-    def f_and_slope(index, log_r):
+    def f_and_slope(index: np.ndarray, log_r: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         return _h_and_slope([c[index] for c in coef], log_r)
 
     x = safeguarded_newton(f_and_slope, -log_mu, tol=tol, max_iter=max_iter,
@@ -143,7 +147,7 @@ class HomogeneousCoolingState:
     d_gamma_1: np.ndarray | None = None
     d_gamma_2: np.ndarray | None = None
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         shape = np.shape(self.temperature_ratio)
         for name in ("a2_1", "a2_2", "d_a2_1", "d_a2_2"):
             object.__setattr__(self, name, np.broadcast_to(

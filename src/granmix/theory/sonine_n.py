@@ -38,7 +38,7 @@ from __future__ import annotations
 
 import warnings
 from dataclasses import dataclass
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -158,22 +158,26 @@ def _point_system(mix: Mixture, state: _State, order: int, reference: str, *,
     L, Mx = [], []
     for i in (0, 1):
         j = 1 - i
-        kw = dict(dimension=d, order=N, cumulant_weights=cum)
+        kw: dict[str, Any] = dict(dimension=d, order=N, cumulant_weights=cum)
         same = pair_brackets(mass_i=m[i], mass_j=m[i], temperature_i=g[i], temperature_j=g[i],
                              alpha=geom.alpha[(i, i)], sigma=geom.sigma[(i, i)], **kw)
         cross = pair_brackets(mass_i=m[i], mass_j=m[j], temperature_i=g[i], temperature_j=g[j],
                               alpha=geom.alpha[(i, j)], sigma=geom.sigma[(i, j)], **kw)
         like = same.partner + same.self_
         c_self, c_partner = cross.self_, cross.partner
-        if cum and trial_weight:
-            # J_ii: both particles carry a_{2,i}; J_ij: particle 1 a_{2,i}, particle 2 a_{2,j}
-            like = like + a2[i] * (same.partner_w.sum(axis=0) + same.self_w.sum(axis=0))
-            c_self = c_self + a2[i] * cross.self_w[0] + a2[j] * cross.self_w[1]
-            c_partner = c_partner + a2[i] * cross.partner_w[0] + a2[j] * cross.partner_w[1]
-        elif cum:  # only the reference distribution (the partner of the trial) carries a_2
-            like = like + a2[i] * (same.partner_w[0] + same.self_w[1])
-            c_self = c_self + a2[j] * cross.self_w[1]
-            c_partner = c_partner + a2[i] * cross.partner_w[0]
+        if cum:  # cumulant_weights=True: the weighted brackets are there
+            assert same.partner_w is not None and same.self_w is not None
+            assert cross.partner_w is not None and cross.self_w is not None
+            if trial_weight:
+                # J_ii: both particles carry a_{2,i}; J_ij: particle 1 a_{2,i}, particle 2
+                # a_{2,j}
+                like = like + a2[i] * (same.partner_w.sum(axis=0) + same.self_w.sum(axis=0))
+                c_self = c_self + a2[i] * cross.self_w[0] + a2[j] * cross.self_w[1]
+                c_partner = c_partner + a2[i] * cross.partner_w[0] + a2[j] * cross.partner_w[1]
+            else:  # only the reference distribution (the partner of the trial) carries a_2
+                like = like + a2[i] * (same.partner_w[0] + same.self_w[1])
+                c_self = c_self + a2[j] * cross.self_w[1]
+                c_partner = c_partner + a2[i] * cross.partner_w[0]
         L.append(-(x[i] * like + x[j] * c_self) / nu0)
         Mx.append(-x[i] * c_partner / nu0)
 
@@ -236,9 +240,9 @@ def _point_system(mix: Mixture, state: _State, order: int, reference: str, *,
     P1 = constraint_map(gram)
     keep = np.array([r for r in range(n2) if r != N])  # drop species-2 l = 0 (redundant)
     P = _block_diag3(P1)
-    rows = np.concatenate([f * n2 + keep for f in range(3)])
-    M = full_M[rows] @ P
-    y = full_y[rows]
+    kept = np.concatenate([f * n2 + keep for f in range(3)])
+    M = full_M[kept] @ P
+    y = full_y[kept]
     scale = np.sqrt(np.concatenate([np.diag(gram_m[0]), np.diag(gram_m[1])[1:]] * 3))
     if cum and trial_weight:
         # relaxation of the moments: X = Q^{-1} Q_M X', Q = (G P)_rows the retained moments
@@ -319,7 +323,7 @@ def _from_the_exchanged_mixture(sub: Mixture, order, reference, amps, cond, flag
         mapped[:, fam, 1:1 + k] = sign_blocks * a[:, fam, 1 + k:]
         mapped[:, fam, 1 + k:] = sign_blocks * a[:, fam, 1:1 + k]
     amps[where] = mapped
-    cond[where] = np.reshape(r.condition, -1)
+    cond[where] = np.reshape(np.asarray(r.condition), -1)
     flags[where] = np.reshape(r.flags, -1)  # the exchanged system's own flags
 
 
