@@ -4,7 +4,7 @@ VENV   ?= .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: run test lint typecheck install bench clean
+.PHONY: run test lint typecheck wheel-smoke install bench clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -28,6 +28,11 @@ lint: $(STAMP)
 # mypy on src/granmix; the strictness (strict on the public API) and why: pyproject.toml [tool.mypy]
 typecheck: $(STAMP)
 	$(VENV)/bin/mypy
+
+# Build the sdist and wheel, install the wheel (not editable) into a fresh venv outside the
+# source tree and smoke-test it there (the commands, the shipped DSMC points): tools/wheel_smoke.sh
+wheel-smoke: $(STAMP)
+	bash tools/wheel_smoke.sh $(PY)
 
 bench: $(STAMP)
 	$(PY) benchmarks/theory.py
