@@ -3,8 +3,9 @@ PYTHON ?= python3
 VENV   ?= .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
+DOCS_STAMP := $(VENV)/.installed-docs
 
-.PHONY: run test lint typecheck wheel-smoke install bench clean
+.PHONY: run test lint typecheck wheel-smoke docs install bench clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -13,6 +14,11 @@ $(STAMP): pyproject.toml
 	touch $(STAMP)
 
 install: $(STAMP)
+
+# the documentation tools (the docs extra of pyproject.toml), on top of the test install
+$(DOCS_STAMP): $(STAMP)
+	$(PY) -m pip install --quiet -e ".[test,distributed,docs]"
+	touch $(DOCS_STAMP)
 
 # The main job: the diffusion coefficients of an example mixture in both Sonine approximations.
 run: $(STAMP)
@@ -34,8 +40,16 @@ typecheck: $(STAMP)
 wheel-smoke: $(STAMP)
 	bash tools/wheel_smoke.sh $(PY)
 
+# The documentation site into docs/_build/html (index.html), from scratch: warnings are errors,
+# the tutorials run, then every page is checked in headless Chromium (tools/check_site.py)
+docs: $(DOCS_STAMP)
+	rm -rf docs/_build docs/auto_tutorials docs/api/generated docs/api/modules.rst docs/cli
+	$(PY) -m sphinx -W --keep-going -b html docs docs/_build/html
+	$(PY) tools/check_site.py docs/_build/html
+
 bench: $(STAMP)
 	$(PY) benchmarks/theory.py
 
 clean:
-	rm -rf $(VENV) .pytest_cache .hypothesis
+	rm -rf $(VENV) .pytest_cache .hypothesis docs/_build docs/auto_tutorials docs/api/generated \
+		docs/api/modules.rst docs/cli
