@@ -67,7 +67,7 @@ class ConvergenceTable:
 
 def convergence_table(mixture: Mixture, orders=range(1, 7), *,
                       reference: str = "maxwellian") -> ConvergenceTable:
-    """D*, D_p*, D'*, Lambda and the condition number of one mixture point per Sonine order.
+    """D*, D_p*, ``D'*``, Lambda and the condition number of one mixture point per Sonine order.
 
     ``mixture`` must hold a single point (size 1); ``orders``: distinct integers >= 1;
     ``reference``: as in :func:`granmix.theory.sonine_n.sonine_solution`.

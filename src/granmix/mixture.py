@@ -123,6 +123,8 @@ class Mixture:
         Coefficients of normal restitution, each in (0, 1]. Use :meth:`common_alpha` (or the
         ``alpha`` keyword of :meth:`create`) for alpha_11 = alpha_22 = alpha_12.
 
+    Notes
+    -----
     Every value may be an array; all are broadcast together (``shape`` is the common shape).
     Construction validates every field and raises :class:`ParameterError` (a ``ValueError``)
     naming the offending parameter and its allowed range.
@@ -236,7 +238,7 @@ class Mixture:
         """The same mixture with the labels 1 and 2 exchanged.
 
         x_1 -> x_2, mu -> 1/mu, omega -> 1/omega, alpha_11 <-> alpha_22. Physical
-        results must be invariant (D*) or change sign (D_p*, D'*) under this operation.
+        results must be invariant (D*) or change sign (D_p*, ``D'*``) under this operation.
         """
         return Mixture(
             self.dimension,

@@ -1,7 +1,7 @@
 r"""BNE/RBNE phase diagrams: the boundary Lambda = 0 in the (sigma_1/sigma_2, m_1/m_2) plane
 (Sec. 6).
 
-The thermal diffusion factor Lambda = D'*/(x_1 x_2 D*) (eq. 6.3) is evaluated on a
+The thermal diffusion factor ``Lambda = D'*/(x_1 x_2 D*)`` (eq. 6.3) is evaluated on a
 rectangular grid of diameter ratio omega = sigma_1/sigma_2 (linear) and mass ratio
 mu = m_1/m_2 (logarithmic) in *one* vectorized call of the theory (a 400 x 400 grid takes about
 a second per Sonine order), and the zero level set (eq. 6.4, D'* = 0) is traced by marching

@@ -138,7 +138,7 @@ def _rows(columns: dict, shape: tuple, integer: Iterable[str]) -> list[dict]:
 
 def coefficient_rows(mixture: Mixture, orders: Sequence[int] = (1, 2), *,
                      reference: str = "maxwellian") -> list[dict]:
-    """D*, D_p*, D'*, Lambda and flags of every point of ``mixture`` for each Sonine order.
+    """D*, D_p*, ``D'*``, Lambda and flags of every point of ``mixture`` for each Sonine order.
 
     ``orders``: distinct integers >= 1 (N <= 2 closed forms with the Maxwellian reference,
     the order-N solution otherwise, :func:`granmix.diffusion_coefficients`); ``reference``:

@@ -1,12 +1,12 @@
 """Command-line interface: the ``granmix`` program (``[project.scripts]``, ``python -m granmix``).
 
 One module per command, each only parsing options and calling the library function that does
-the work: :mod:`.coefficients` (:func:`granmix.tables.coefficient_rows`), :mod:`.convergence`
-(:func:`granmix.convergence.convergence_table`), :mod:`.segregation`
-(:func:`granmix.tables.segregation_rows`, :func:`granmix.figures.phase.write_phase_diagram`),
-:mod:`.reproduce` (:func:`granmix.figures.reproduce.reproduce`) and the ``dsmc`` group
-:mod:`.dsmc` (:mod:`granmix.dsmc.study`); shared options and the output writer are in
-:mod:`.options`.
+the work: ``cli/coefficients.py`` (:func:`granmix.tables.coefficient_rows`),
+``cli/convergence.py`` (:func:`granmix.convergence.convergence_table`),
+``cli/segregation.py`` (:func:`granmix.tables.segregation_rows`,
+:func:`granmix.figures.phase.write_phase_diagram`), ``cli/reproduce.py``
+(:func:`granmix.figures.reproduce.reproduce`) and the ``dsmc`` group ``cli/dsmc.py``
+(:mod:`granmix.dsmc.study`); shared options and the output writer are in ``cli/options.py``.
 
 ``main(argv=None) -> int`` parses and runs every command and is the one error path: no
 traceback reaches the user (unless ``granmix --debug ...``). Every failure is one line

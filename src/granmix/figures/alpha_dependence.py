@@ -1,4 +1,4 @@
-"""Figs. 4-6: D(alpha)/D(1), D_p(alpha)/D_p(1) and D'*(alpha) of hard spheres (Sec. 5).
+"""Figs. 4-6: D(alpha)/D(1), D_p(alpha)/D_p(1) and ``D'*(alpha)`` of hard spheres (Sec. 5).
 
 x_1 = 0.2, sigma_1 = sigma_2, common alpha, mass ratios mu = 0.5 and 4 (the two values of the
 text's statements). Three approximations: first Sonine (eqs. 3.25-3.27), modified first Sonine

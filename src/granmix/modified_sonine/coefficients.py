@@ -76,7 +76,7 @@ def modified_collision_frequency(mixture: Mixture, hcs: HomogeneousCoolingState 
 
 @dataclass(frozen=True)
 class ModifiedFirstSonine:
-    """Modified first Sonine D*, D_p*, D'*, Lambda (arrays of the mixture shape).
+    """Modified first Sonine D*, D_p*, ``D'*``, Lambda (arrays of the mixture shape).
 
     ``hcs``: the :class:`~granmix.theory.hcs.HomogeneousCoolingState` with cumulants used;
     ``nu_star``: the modified collision frequency; ``flags``: bit mask as in
@@ -103,7 +103,7 @@ def modified_first_sonine(mixture: Mixture) -> ModifiedFirstSonine:
         D^* = \frac{\partial_{x_1}(x_1\gamma_1) + \partial_{x_1}\zeta^*\,(1-\zeta^*/2\nu^*)D_p^*}
                    {\nu^*-\zeta^*/2},
 
-    and Lambda = D'*/(x_1 x_2 D*) (eq. 6.3), finite at x_1 = 0, 1.
+    and ``Lambda = D'*/(x_1 x_2 D*)`` (eq. 6.3), finite at x_1 = 0, 1.
     """
     if not isinstance(mixture, Mixture):
         raise TypeError(f"mixture must be a granmix.Mixture, got {type(mixture).__name__}")

@@ -183,15 +183,15 @@ def paired_collision_nodes(dimension: int, degree: int) -> CollisionNodes:
     Two reductions, both exact for polynomial integrands of degree <= ``degree`` built from
     dot products of the velocities (every integrand of the theory):
 
-    * *Joint parity.* Every vector of the integral is a combination of **G**, g **e**_1 and
-      (sigma-hat . g) sigma-hat = g u (u **e**_1 + s **e**_2), so the reflection
-      (G_1, g, u) -> (-G_1, -g, -u) (G_2, r, s fixed) reflects all of them along **e**_1
+    * *Joint parity.* Every vector of the integral is a combination of **G**, g e_1 and
+      (sigma-hat . g) sigma-hat = g u (u e_1 + s e_2), so the reflection
+      (G_1, g, u) -> (-G_1, -g, -u) (G_2, r, s fixed) reflects all of them along e_1
       and leaves every dot product unchanged. The signed even/odd rules give the node -x the
       weight +w(x) (even rule) or -w(x) (odd rule), and the Hermite rule in G_1 is symmetric,
       so the pair {(G_1, g, u), (-G_1, -g, -u)} contributes w_g w_u (1 + s_g s_u) P: nodes
       pairing an even g-rule with an odd u-rule (or vice versa) cancel, the others count twice.
       Only g > 0 and those (g, u) combinations are kept: 4x fewer nodes.
-    * *Tight rule sizes.* In t = g^2, t = |G_perp|^2 and t = u^2 the integrand has degree
+    * *Tight rule sizes.* In t = g^2, t = ``|G_perp|^2`` and t = u^2 the integrand has degree
       <= degree/2 (each dot product carries at most two powers of u; s enters as s^2 = 1 - u^2),
       so (degree//4 + 1)-point Gauss rules are exact there (:func:`collision_nodes` keeps one or
       two spare points).

@@ -58,7 +58,7 @@ __all__ = ["laguerre_values", "basis_norms", "sonine_s2", "RadialRule", "radial_
 
 
 def laguerre_values(x: np.ndarray, order: int, alpha: float) -> np.ndarray:
-    """L_k^{(alpha)}(x) for k < order, shape (order, *x.shape), by the three-term recurrence."""
+    """L_k^{(alpha)}(x) for k < order, shape ``(order, *x.shape)``, by the three-term recurrence."""
     x = np.asarray(x)
     out = np.empty((order,) + x.shape, dtype=np.result_type(x, float))
     out[0] = 1.0

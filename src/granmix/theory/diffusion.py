@@ -10,12 +10,12 @@ first (eqs. 3.25-3.27) or second (9x9 system a28-a31, re-derived) Sonine approxi
 vectorized over any :class:`~granmix.mixture.Mixture` grid, together with every intermediate
 quantity (HCS, collision frequencies, Sonine amplitudes).
 
-Thermal diffusion factor, eq. (6.3): Lambda = D'*/(x_1 x_2 D*). Sign convention (Sec. 6):
+Thermal diffusion factor, eq. (6.3): ``Lambda = D'*/(x_1 x_2 D*)``. Sign convention (Sec. 6):
 with sigma_1 >= sigma_2 and the hot plate at the bottom, Lambda > 0 means the large species 1
 rises relative to species 2 (Brazil-nut effect, BNE), Lambda < 0 that it sinks (reverse
 Brazil-nut effect, RBNE). At x_1 = 0 or 1, Lambda is the limit x_1 -> 0 (1), computed from the
-finite ratio (D'*/x_1)/(x_2 D*) with D'*/x_1 obtained analytically (D'* is proportional to
-x_1 x_2; see :func:`thermal_diffusion_factor`).
+finite ratio ``(D'*/x_1)/(x_2 D*)`` with ``D'*/x_1`` obtained analytically (``D'*`` is
+proportional to x_1 x_2; see :func:`thermal_diffusion_factor`).
 """
 
 from __future__ import annotations
@@ -73,7 +73,7 @@ class DiffusionCoefficients:
     mixture : the input :class:`~granmix.mixture.Mixture`.
     order : 1 (first Sonine, eqs. 3.25-3.27) or 2 (second Sonine, eqs. a28-a31).
     D_star, D_p_star, D_prime_star : D*, D_p*, D'* of eq. (3.23).
-    thermal_diffusion_factor : Lambda = D'*/(x_1 x_2 D*), eq. (6.3) (limit at x_i = 0).
+    thermal_diffusion_factor : ``Lambda = D'*/(x_1 x_2 D*)``, eq. (6.3) (limit at x_i = 0).
     sonine : dict of the finite second-Sonine amplitudes x_1 a_12*, x_2 a_22*, x_1 b_12*,
         x_2 b_22*, x_1 c_12*, x_2 c_22* (keys as in :data:`granmix.theory.sonine.UNKNOWNS`);
         all zero for order 1. The paper's a_{i,2}* = (x_i a_{i,2}*)/x_i, see
@@ -89,7 +89,7 @@ class DiffusionCoefficients:
         expansion (:func:`granmix.theory.sonine_n.sonine_solution`).
     condition : the order-N solution's condition number per point (None for the closed
         forms, which do not assemble that system).
-    amplitudes : the order-N solution's Laguerre amplitudes, shape (*mixture.shape, 3, 2N-1)
+    amplitudes : the order-N solution's Laguerre amplitudes, shape ``(*mixture.shape, 3, 2N-1)``
         (:func:`granmix.theory.sonine_n.sonine_solution`); None for the closed forms, whose
         amplitudes are in ``sonine``.
     """
@@ -265,6 +265,8 @@ def diffusion_coefficients(
         needs them (the order-N solution takes ``hcs`` as its result's HCS and needs no
         frequencies). Only with the Maxwellian reference.
 
+    Notes
+    -----
     Points outside the domain of the theory are NaN, flagged in ``flags`` and reported by a
     RuntimeWarning (:data:`FLAG_MEANINGS`).
 

@@ -298,7 +298,7 @@ def solve_second_sonine(M, y, hcs: HomogeneousCoolingState, *, singular_tol: flo
 
 def tracer_limit_thermal_diffusion(mass_ratio, hcs: HomogeneousCoolingState,
                                    f: CollisionFrequencies):
-    r"""lim_{x_1 -> 0} D'*[2]/x_1 from the second-Sonine system, without 0/0.
+    r"""``lim_{x_1 -> 0} D'*[2]/x_1`` from the second-Sonine system, without 0/0.
 
     At small x_1 the species-1 (b, c) unknowns V_1 = (U_2, U_3, U_6, U_8) are proportional to
     x_1: their rows read A_1 V_1 + x_1 C_12 V_2 = x_1 r_1 (C_12 holds tau_12*/x_2 and
@@ -343,7 +343,7 @@ def first_sonine(mass_ratio, x_1, hcs: HomogeneousCoolingState, f: CollisionFreq
     Identical to :func:`solve_second_sonine` with the second-Sonine amplitudes forced to
     zero (tested). Returns ``(D*, D_p*, D'*, D'*/(x_1 x_2), stable_a, stable_bc)``: the
     first-Sonine matrix (rows 1-3 of a29-a30) has the eigenvalues nu* - zeta*/2 (a-equation,
-    and b-c) and nu* - zeta* (b-c); D_p* diverges where nu* = zeta*. D'*/(x_1 x_2) is written
+    and b-c) and nu* - zeta* (b-c); D_p* diverges where nu* = zeta*. ``D'*/(x_1 x_2)`` is written
     with gamma_1 - mu/(x_2 + mu x_1) = x_2 (gamma - mu)/((x_2 + x_1 gamma)(x_2 + mu x_1)), so it
     is finite at x_1 = 0 and 1 (the limit of Lambda[1], eq. 6.5).
     """

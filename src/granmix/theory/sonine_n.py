@@ -5,10 +5,11 @@ Each unknown is expanded in N Sonine (generalized Laguerre) polynomials of its o
 .. math:: \boldsymbol{\mathcal A}_i = f_{i,M}\,\mathbf V\sum_{k<N} a_{i,k}
           L_k^{(d/2)}\!\Big(\frac{m_iV^2}{2T_i}\Big)
 
-(and likewise **B**_i, **C**_i), and the equations are projected on the same functions
-:math:`\boldsymbol\xi_{i,l}` (Galerkin). N = 1 and N = 2 are the paper's first and second Sonine
-approximations (the Laguerre coefficient a_{i,1} is -T a_{i,2} of eq. 3.15). The projection,
-derived in docs/theory.md (Sec. "Any order"), gives for family F in {A, B, C}, species i, test l:
+(and likewise :math:`\mathbf B_i`, :math:`\mathbf C_i`), and the equations are projected on the
+same functions :math:`\boldsymbol\xi_{i,l}` (Galerkin). N = 1 and N = 2 are the paper's first and
+second Sonine approximations (the Laguerre coefficient a_{i,1} is -T a_{i,2} of eq. 3.15). The
+projection, derived in docs/theory.md (Sec. "Any order"), gives for family F in {A, B, C},
+species i, test l:
 
 .. math::
     \sum_k \big[\mathsf L_i\big]_{lk} u^F_{i,k} + \big[\mathsf M_i\big]_{lk} u^F_{j,k}
@@ -370,14 +371,14 @@ def sonine_solution(mixture: Mixture, order: int, *, reference: str = "maxwellia
 
     The order-N method behind :func:`granmix.diffusion_coefficients` (use that): the same
     result type, :class:`~granmix.theory.diffusion.DiffusionCoefficients`, with
-    ``amplitudes`` of shape (*mixture.shape, 3, 2N-1) (for each family A, B, C the unknowns
+    ``amplitudes`` of shape ``(*mixture.shape, 3, 2N-1)`` (for each family A, B, C the unknowns
     [w, x_1 a_{1,1..N-1}*, x_2 a_{2,1..N-1}*] in the Laguerre basis), ``condition`` (the
     larger condition number of the two normalized diagonal blocks), ``hcs`` (the HCS of the
     reference; ``hcs``, if given, is used instead of solving it) and no ``frequencies``.
 
     Evaluated point by point (each point: 4 pair-bracket matrices by exact quadrature and one
     block-triangular solve). Points are flagged like the closed forms
-    (:data:`granmix.theory.diffusion.FLAG_MEANINGS`): unstable (b, c) equations make D_p*, D'*,
+    (:data:`granmix.theory.diffusion.FLAG_MEANINGS`): unstable (b, c) equations make D_p*, ``D'*``,
     Lambda (and D* for 0 < x_1 < 1) NaN; unstable a-equations make D* NaN; in addition a
     block whose normalized condition number exceeds :data:`MAX_CONDITION` is treated as
     unusable in double precision (flag 2, "numerically singular"). Lambda at x_1 = 0 or 1 is
