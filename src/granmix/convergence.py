@@ -67,7 +67,7 @@ class ConvergenceTable:
 
 def convergence_table(mixture: Mixture, orders=range(1, 7), *,
                       reference: str = "maxwellian") -> ConvergenceTable:
-    """D*, D_p*, D'*, Lambda and the condition number of one mixture point per Sonine order.
+    """D*, D_p*, ``D'*``, Lambda and the condition number of one mixture point per Sonine order.
 
     ``mixture`` must hold a single point (size 1); ``orders``: distinct integers >= 1;
     ``reference``: as in :func:`granmix.theory.sonine_n.sonine_solution`.
@@ -96,6 +96,7 @@ def convergence_table(mixture: Mixture, orders=range(1, 7), *,
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore", RuntimeWarning)
                 condition = sonine_solution(point, n, reference=reference).condition
+            assert condition is not None  # the order-N solution always reports it
         for f in fields:
             cols[f][k] = float(np.reshape(getattr(result, f), -1)[0])
         cols["condition"][k] = float(np.reshape(condition, -1)[0])

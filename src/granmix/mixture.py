@@ -20,6 +20,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 __all__ = ["Mixture", "ParameterError", "check_range", "check_dimension", "range_text",
            "format_value",
@@ -122,6 +123,8 @@ class Mixture:
         Coefficients of normal restitution, each in (0, 1]. Use :meth:`common_alpha` (or the
         ``alpha`` keyword of :meth:`create`) for alpha_11 = alpha_22 = alpha_12.
 
+    Notes
+    -----
     Every value may be an array; all are broadcast together (``shape`` is the common shape).
     Construction validates every field and raises :class:`ParameterError` (a ``ValueError``)
     naming the offending parameter and its allowed range.
@@ -235,7 +238,7 @@ class Mixture:
         """The same mixture with the labels 1 and 2 exchanged.
 
         x_1 -> x_2, mu -> 1/mu, omega -> 1/omega, alpha_11 <-> alpha_22. Physical
-        results must be invariant (D*) or change sign (D_p*, D'*) under this operation.
+        results must be invariant (D*) or change sign (D_p*, ``D'*``) under this operation.
         """
         return Mixture(
             self.dimension,
@@ -284,7 +287,8 @@ def _freeze(arr: np.ndarray) -> np.ndarray:
     return arr
 
 
-def collision_frequency_nu_0(dimension, number_density, temperature, mass_1, mass_2, sigma_12):
+def collision_frequency_nu_0(dimension: ArrayLike, number_density: Any, temperature: Any,
+                             mass_1: Any, mass_2: Any, sigma_12: Any) -> Any:
     r"""nu_0 of eq. (3.24), the collision frequency every reduced quantity is divided by:
 
     .. math:: \nu_0 = \sqrt{\pi}\, n\, \sigma_{12}^{d-1}\sqrt{2T\,\frac{m_1+m_2}{m_1 m_2}} .
@@ -298,7 +302,7 @@ def collision_frequency_nu_0(dimension, number_density, temperature, mass_1, mas
             * np.sqrt(2.0 * temperature * (mass_1 + mass_2) / (mass_1 * mass_2)))
 
 
-def partial_temperatures(mole_fraction, temperature_ratio):
+def partial_temperatures(mole_fraction: Any, temperature_ratio: Any) -> tuple[Any, Any]:
     r"""gamma_1 = T_1/T and gamma_2 = T_2/T from gamma = T_1/T_2, eq. (b14).
 
     T = x_1 T_1 + x_2 T_2 defines the mixture temperature; the one definition in granmix

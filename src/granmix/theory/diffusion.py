@@ -10,20 +10,22 @@ first (eqs. 3.25-3.27) or second (9x9 system a28-a31, re-derived) Sonine approxi
 vectorized over any :class:`~granmix.mixture.Mixture` grid, together with every intermediate
 quantity (HCS, collision frequencies, Sonine amplitudes).
 
-Thermal diffusion factor, eq. (6.3): Lambda = D'*/(x_1 x_2 D*). Sign convention (Sec. 6):
+Thermal diffusion factor, eq. (6.3): ``Lambda = D'*/(x_1 x_2 D*)``. Sign convention (Sec. 6):
 with sigma_1 >= sigma_2 and the hot plate at the bottom, Lambda > 0 means the large species 1
 rises relative to species 2 (Brazil-nut effect, BNE), Lambda < 0 that it sinks (reverse
 Brazil-nut effect, RBNE). At x_1 = 0 or 1, Lambda is the limit x_1 -> 0 (1), computed from the
-finite ratio (D'*/x_1)/(x_2 D*) with D'*/x_1 obtained analytically (D'* is proportional to
-x_1 x_2; see :func:`thermal_diffusion_factor`).
+finite ratio ``(D'*/x_1)/(x_2 D*)`` with ``D'*/x_1`` obtained analytically (``D'*`` is
+proportional to x_1 x_2; see :func:`thermal_diffusion_factor`).
 """
 
 from __future__ import annotations
 
 import warnings
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..mixture import Mixture
 from ..resources import check_memory
@@ -78,7 +80,7 @@ class DiffusionCoefficients:
     order : N (1: first Sonine, eqs. 3.25-3.27; 2: second Sonine, eqs. a28-a31; N >= 3: the
         order-N solution) or ``"converged"`` (:mod:`granmix.theory.converged`).
     D_star, D_p_star, D_prime_star : D*, D_p*, D'* of eq. (3.23).
-    thermal_diffusion_factor : Lambda = D'*/(x_1 x_2 D*), eq. (6.3) (limit at x_i = 0).
+    thermal_diffusion_factor : ``Lambda = D'*/(x_1 x_2 D*)``, eq. (6.3) (limit at x_i = 0).
     sonine : dict of the finite second-Sonine amplitudes x_1 a_12*, x_2 a_22*, x_1 b_12*,
         x_2 b_22*, x_1 c_12*, x_2 c_22* (keys as in :data:`granmix.theory.sonine.UNKNOWNS`);
         all zero for order 1. The paper's a_{i,2}* = (x_i a_{i,2}*)/x_i, see
@@ -95,7 +97,7 @@ class DiffusionCoefficients:
         converged solution, whose reference is the converged HCS itself.
     condition : the order-N solution's condition number per point (None for the closed
         forms, which do not assemble that system).
-    amplitudes : the order-N solution's Laguerre amplitudes, shape (*mixture.shape, 3, 2N-1)
+    amplitudes : the order-N solution's Laguerre amplitudes, shape ``(*mixture.shape, 3, 2N-1)``
         (:func:`granmix.theory.sonine_n.sonine_solution`); None for the closed forms, whose
         amplitudes are in ``sonine``.
     """
@@ -106,8 +108,8 @@ class DiffusionCoefficients:
     D_p_star: np.ndarray
     D_prime_star: np.ndarray
     thermal_diffusion_factor: np.ndarray
-    sonine: dict
-    hcs: object
+    sonine: dict[str, np.ndarray]
+    hcs: HomogeneousCoolingState
     frequencies: CollisionFrequencies | None
     flags: np.ndarray
     reference: str = "maxwellian"
@@ -170,7 +172,7 @@ def _chunked(mixture: Mixture, order: int) -> DiffusionCoefficients:
     n = flat.size
     out: dict[str, np.ndarray] = {}
 
-    def store(prefix, obj, sl):
+    def store(prefix: str, obj: Any, sl: slice) -> None:
         items = obj.items() if isinstance(obj, dict) else (
             (k, getattr(obj, k)) for k in obj.__dataclass_fields__)
         for k, v in items:
@@ -190,7 +192,7 @@ def _chunked(mixture: Mixture, order: int) -> DiffusionCoefficients:
             store("hcs.", part.hcs, sl)
             store("freq.", part.frequencies, sl)
 
-    def pick(prefix):
+    def pick(prefix: str) -> dict[str, np.ndarray]:
         return {k[len(prefix):]: v.reshape(shape) for k, v in out.items() if k.startswith(prefix)}
 
     _warn_flags(out["flags"])
@@ -208,12 +210,14 @@ def _chunked(mixture: Mixture, order: int) -> DiffusionCoefficients:
     )
 
 
-def _lambda(d_prime_over_x1x2, d_star):
+def _lambda(d_prime_over_x1x2: np.ndarray, d_star: np.ndarray) -> np.ndarray:
     with np.errstate(divide="ignore", invalid="ignore"):
         return d_prime_over_x1x2 / d_star
 
 
-def _apply_validity(x1, d, dp, dprime, dprime_red, stable_a, stable_bc, singular):
+def _apply_validity(x1: np.ndarray, d: np.ndarray, dp: np.ndarray, dprime: np.ndarray,
+                    dprime_red: np.ndarray, stable_a: np.ndarray, stable_bc: np.ndarray,
+                    singular: np.ndarray) -> tuple[np.ndarray, ...]:
     """Flags and NaNs, one rule for both approximations (see :data:`FLAG_MEANINGS`).
 
     * singular: everything NaN;
@@ -277,6 +281,8 @@ def diffusion_coefficients(
         :data:`granmix.theory.converged.DEFAULT_LEVEL`; each level doubles the grid and every
         quadrature).
 
+    Notes
+    -----
     Points outside the domain of the theory are NaN, flagged in ``flags`` and reported by a
     RuntimeWarning (:data:`FLAG_MEANINGS`).
 
@@ -383,7 +389,9 @@ _NEAR_PURE = 1e-6
 _TINY = 1e-150
 
 
-def _refine_near_pure_species_1(mixture, d, dp, dprime, lam, flags, sonine) -> None:
+def _refine_near_pure_species_1(mixture: Mixture, d: np.ndarray, dp: np.ndarray,
+                                dprime: np.ndarray, lam: np.ndarray, flags: np.ndarray,
+                                sonine: dict[str, np.ndarray]) -> None:
     """In place: for 0 < x_2 < 1e-6 use the exchanged mixture (D* symmetric, D_p*, D'* odd).
 
     Near x_1 = 1 the regular system yields D_p*, D'* = O(x_2) as differences of O(1) amplitudes
@@ -411,7 +419,8 @@ def _refine_near_pure_species_1(mixture, d, dp, dprime, lam, flags, sonine) -> N
         arr[where] = sign * value
 
 
-def _second_sonine_dprime_over_x1x2(mixture, dprime, stable_bc):
+def _second_sonine_dprime_over_x1x2(mixture: Mixture, dprime: np.ndarray,
+                                    stable_bc: np.ndarray) -> np.ndarray:
     """D'*/(x_1 x_2): a division inside (0, 1), the analytic tracer limit at x_1 = 0 and 1.
 
     At x_1 = 0 the limit comes from :func:`~granmix.theory.sonine.tracer_limit_thermal_diffusion`;
@@ -455,7 +464,8 @@ def evaluate_both(mixture: Mixture) -> tuple[DiffusionCoefficients, DiffusionCoe
     )
 
 
-def self_diffusion_coefficient(dimension, alpha, order: int = 2):
+def self_diffusion_coefficient(dimension: ArrayLike, alpha: ArrayLike,
+                               order: int = 2) -> np.ndarray:
     r"""Reduced self-diffusion coefficient D* of mechanically equivalent particles (any x_1).
 
     First Sonine, eq. (3.31):
