@@ -33,7 +33,8 @@ import numpy as np
 from .mixture import Mixture, ParameterError
 from .resources import check_memory
 
-__all__ = ["MIXTURE_FIELDS", "coefficient_rows", "regime_labels", "segregation_rows",
+__all__ = ["MIXTURE_FIELDS", "coefficient_rows", "parse_order_list", "regime_labels",
+           "segregation_rows",
            "select_columns", "ParameterGrid", "ROWS_PER_CHUNK", "MAX_GRID_POINTS"]
 
 #: points evaluated (and rows held) at a time when a grid is streamed: ~50 MB of rows
@@ -136,37 +137,51 @@ def _rows(columns: dict, shape: tuple, integer: Iterable[str]) -> list[dict]:
     return rows
 
 
-def coefficient_rows(mixture: Mixture, orders: Sequence[int] = (1, 2), *,
-                     reference: str = "maxwellian") -> list[dict]:
+def coefficient_rows(mixture: Mixture, orders: Sequence[int | str] = (1, 2), *,
+                     reference: str = "maxwellian", progress=None) -> list[dict]:
     """D*, D_p*, ``D'*``, Lambda and flags of every point of ``mixture`` for each Sonine order.
 
     ``orders``: distinct integers >= 1 (N <= 2 closed forms with the Maxwellian reference,
-    the order-N solution otherwise, :func:`granmix.diffusion_coefficients`); ``reference``:
+    the order-N solution otherwise, :func:`granmix.diffusion_coefficients`) and/or
+    ``"converged"`` (the converged solution, docs/converged.md); ``reference``:
     ``"maxwellian"`` (one HCS solve shared by all orders) or ``"hcs_cumulants"`` (adds the
     fourth cumulants ``a2_1, a2_2``; ``temperature_ratio`` and ``zeta_star`` are then those of
-    the HCS with cumulants). Returns one dict per point of the flattened grid, fields as in
-    the module docstring; NaN marks a flagged coefficient (``flags_N`` says why).
+    the HCS with cumulants). ``progress``: called as ``progress(done, total)`` after each
+    point of the converged solution (for a progress bar). Returns one dict per point of the
+    flattened grid, fields as in the module docstring; NaN marks a flagged coefficient
+    (``flags_N`` says why).
     """
     from .theory.collision import collision_frequencies
+    from .theory.converged import converged_solution
     from .theory.diffusion import diffusion_coefficients
     from .theory.hcs import homogeneous_cooling_state
 
-    orders = tuple(int(o) for o in orders)
-    if not orders or min(orders) < 1 or len(set(orders)) != len(orders):
-        raise ParameterError(f"orders must be distinct integers >= 1, got {orders!r}")
+    orders = parse_order_list(orders)
+    numeric = [o for o in orders if o != "converged"]
     hints: dict[str, Any] = {}
     if reference == "maxwellian":  # solve the HCS once for all orders
         h = homogeneous_cooling_state(mixture)
         hints = dict(hcs=h, frequencies=collision_frequencies(mixture, h.temperature_ratio))
-    results = {o: diffusion_coefficients(mixture, o, reference=reference, **hints)
-               for o in orders}
-    hcs = results[orders[0]].hcs
+    results: dict[int | str, Any] = {}
+    for o in orders:
+        if o == "converged":
+            results[o] = converged_solution(mixture, progress=progress)
+        else:
+            results[o] = diffusion_coefficients(mixture, o, reference=reference, **hints)
+    hcs = results[numeric[0]].hcs if numeric else (
+        hints["hcs"] if hints else homogeneous_cooling_state(mixture))
     cols: dict[str, np.ndarray] = dict(mixture.as_dict())
     cols["temperature_ratio"] = hcs.temperature_ratio
     cols["zeta_star"] = hcs.zeta_star
-    if reference != "maxwellian":
+    if reference != "maxwellian" and numeric:
         cols["a2_1"] = np.asarray(hcs.a2_1)
         cols["a2_2"] = np.asarray(hcs.a2_2)
+    if "converged" in results:
+        h = results["converged"].hcs
+        cols["temperature_ratio_converged"] = h.temperature_ratio
+        cols["zeta_star_converged"] = h.zeta_star
+        cols["a2_1_converged"] = np.asarray(h.a2_1)
+        cols["a2_2_converged"] = np.asarray(h.a2_2)
     for o, r in results.items():
         cols[f"D_star_{o}"] = r.D_star
         cols[f"D_p_star_{o}"] = r.D_p_star
@@ -174,6 +189,27 @@ def coefficient_rows(mixture: Mixture, orders: Sequence[int] = (1, 2), *,
         cols[f"Lambda_{o}"] = r.thermal_diffusion_factor
         cols[f"flags_{o}"] = r.flags
     return _rows(cols, mixture.shape, ["dimension"] + [f"flags_{o}" for o in orders])
+
+
+def parse_order_list(orders: Sequence[int | str]) -> tuple[int | str, ...]:
+    """Validated orders of :func:`coefficient_rows`: distinct integers >= 1 and/or
+    ``"converged"``."""
+    out: list[int | str] = []
+    for o in orders:
+        value: int | str = 0
+        if isinstance(o, str):
+            text = o.strip()
+            value = "converged" if text == "converged" else (int(text) if text.isdigit() else 0)
+        elif isinstance(o, (int, np.integer)) and not isinstance(o, bool):
+            value = int(o)
+        if value == 0:
+            raise ParameterError(f"orders must be distinct integers >= 1 and/or 'converged', "
+                                 f"got {tuple(orders)!r}")
+        out.append(value)
+    if not out or len(set(out)) != len(out):
+        raise ParameterError(f"orders must be distinct integers >= 1 and/or 'converged', got "
+                             f"{tuple(orders)!r}")
+    return tuple(out)
 
 
 def regime_labels(lam) -> np.ndarray:

@@ -14,6 +14,7 @@ from .options import (
     memory_option,
     mixture_options,
     output_options,
+    point_progress,
     reference_keyword,
     reference_option,
 )
@@ -26,7 +27,9 @@ __all__ = ["coefficients", "parse_orders"]
 @click.option("--order", default="both", show_default=True,
               help="Sonine approximation(s): 1, 2, both (= 1,2), or a list of orders N such as "
                    "1,2,3,4 (N >= 3 by exact quadrature: about 10 ms per point at N = 4, "
-                   "40 ms with --reference hcs-cumulants)")
+                   "40 ms with --reference hcs-cumulants); 'converged' (alone or in the list, "
+                   "e.g. 1,2,converged) adds the converged solution of docs/converged.md, "
+                   "about 1-5 s per point, with its own HCS columns")
 @reference_option
 @output_options
 @memory_option
@@ -52,19 +55,29 @@ def coefficients(order: str, reference: str, fmt: str, columns: str | None,
     title = ("granmix: reduced diffusion coefficients (first [1] and second [2] Sonine)"
              if ref == "maxwellian" else "granmix: reduced diffusion coefficients, Sonine [N] "
              "around the HCS reference with fourth cumulants")
-    emit_grid(grid, lambda mix: coefficient_rows(mix, orders, reference=ref), fmt, title,
-              columns=columns, output=output)
+    if "converged" not in orders:
+        emit_grid(grid, lambda mix: coefficient_rows(mix, orders, reference=ref), fmt, title,
+                  columns=columns, output=output)
+        return
+    # the converged solution takes seconds per point: a progress bar, and csv/json rows
+    # written point by point
+    with point_progress(grid.size, "converged solution") as advance:
+        emit_grid(grid, lambda mix: coefficient_rows(mix, orders, reference=ref,
+                                                     progress=lambda done, total: advance()),
+                  fmt, title + "; (conv): converged solution", columns=columns,
+                  output=output, chunk=1)
 
 
-def parse_orders(text: str) -> tuple[int, ...]:
-    """The orders of ``--order``: ``both`` = (1, 2) or distinct integers >= 1 such as 1,2,3."""
+def parse_orders(text: str) -> tuple[int | str, ...]:
+    """The orders of ``--order``: ``both`` = (1, 2), or distinct integers >= 1 and/or
+    ``converged`` such as 1,2,converged."""
+    from ..mixture import ParameterError
+    from ..tables import parse_order_list
+
     if text.strip() == "both":
         return (1, 2)
     try:
-        orders = tuple(int(v) for v in text.split(","))
-    except ValueError:
-        orders = ()
-    if not orders or min(orders) < 1 or len(set(orders)) != len(orders):
-        raise click.BadParameter(f"--order must be 'both' or distinct integers >= 1 such as "
-                                 f"1,2,3, got {text!r}")
-    return orders
+        return parse_order_list(text.split(","))
+    except ParameterError:
+        raise click.BadParameter(f"--order must be 'both' or distinct integers >= 1 and/or "
+                                 f"'converged' such as 1,2,converged, got {text!r}") from None

@@ -210,7 +210,7 @@ def emit(rows: list[dict], fmt: str, title: str, *, columns: str | None = None,
 
 def emit_grid(grid: ParameterGrid, make_rows: Callable[[Mixture], list[dict]], fmt: str,
               title: str, *, columns: str | None = None, output: str | None = None,
-              show_warnings: bool = True) -> None:
+              show_warnings: bool = True, chunk: int | None = None) -> None:
     """Evaluate ``make_rows`` over ``grid`` and write the rows like :func:`emit`.
 
     ``json`` and ``csv`` stream: the grid is evaluated :data:`granmix.tables.ROWS_PER_CHUNK`
@@ -219,7 +219,8 @@ def emit_grid(grid: ParameterGrid, make_rows: Callable[[Mixture], list[dict]], f
     formats hold every row and print at most :data:`TABLE_MAX_ROWS` of them; a larger grid
     is refused, naming the formats that stream. The RuntimeWarnings of flagged points are
     printed as ``warning: ...`` lines (:func:`report_warnings`; with ``show_warnings``), the
-    counts of a streamed grid added up over its chunks.
+    counts of a streamed grid added up over its chunks. ``chunk``: points per streamed chunk
+    (default ROWS_PER_CHUNK; 1 writes each row as soon as it is computed, for slow methods).
     """
     if fmt in ("table", "wide"):
         if grid.size > TABLE_MAX_ROWS:
@@ -236,7 +237,7 @@ def emit_grid(grid: ParameterGrid, make_rows: Callable[[Mixture], list[dict]], f
     totals: dict = {}
 
     def chunks():
-        for mixture in grid.chunks():
+        for mixture in grid.chunks(chunk):
             with warnings.catch_warnings(record=True) as caught:
                 warnings.simplefilter("always", RuntimeWarning)
                 rows = make_rows(mixture)
@@ -257,6 +258,21 @@ def emit_grid(grid: ParameterGrid, make_rows: Callable[[Mixture], list[dict]], f
             click.echo(f"warning: {text if count is None else f'{count}{text}'}", err=True)
     if show_warnings:
         _echo_numpy_reports(totals.get(("numpy", -1)) or 0)
+
+
+@contextlib.contextmanager
+def point_progress(total: int, what: str):
+    """A progress bar on standard error over ``total`` points (rich; shown only when standard
+    error is a terminal and there is more than one point); yields ``advance()``."""
+    from rich.console import Console
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeRemainingColumn
+
+    console = Console(stderr=True)
+    show = total > 1 and console.is_terminal
+    with Progress(f"[bold]{what}", BarColumn(), MofNCompleteColumn(), TimeRemainingColumn(),
+                  console=console, disable=not show, transient=True) as bar:
+        task = bar.add_task(what, total=total)
+        yield lambda: bar.advance(task)
 
 
 def write_row_stream(chunks, fmt: str, stream) -> int:
@@ -455,6 +471,12 @@ for _n in range(3, 13):
     _HEADERS.update({f"D_star_{_n}": f"D*[{_n}]", f"D_p_star_{_n}": f"Dp*[{_n}]",
                      f"D_prime_star_{_n}": f"D'*[{_n}]", f"Lambda_{_n}": f"Lambda[{_n}]",
                      f"flags_{_n}": f"flags[{_n}]"})
+# the converged solution (rich would read "[converged]" as markup)
+_HEADERS.update({"D_star_converged": "D*(conv)", "D_p_star_converged": "Dp*(conv)",
+                 "D_prime_star_converged": "D'*(conv)", "Lambda_converged": "Lambda(conv)",
+                 "flags_converged": "flags(conv)", "temperature_ratio_converged": "T1/T2(conv)",
+                 "zeta_star_converged": "zeta*(conv)", "a2_1_converged": "a2,1(conv)",
+                 "a2_2_converged": "a2,2(conv)"})
 
 
 def _fmt(v) -> str:

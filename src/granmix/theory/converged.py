@@ -33,7 +33,7 @@ answer converges as the grid is refined (:class:`granmix.quadrature.speed_grid.R
 
 The speed range is chosen a posteriori: the point is solved on a first range and again on
 ranges 1.5 times wider until two successive solutions agree to :data:`CUTOFF_TOLERANCE`
-(:func:`_cutoff_change`), up to :data:`MAX_CUTOFF` thermal speeds (beyond, the point is
+(:func:`cutoff_change`), up to :data:`MAX_CUTOFF` thermal speeds (beyond, the point is
 flagged :data:`~granmix.theory.sonine.FLAG_NOT_CONVERGED` and its coefficients are NaN). A
 heavy, hot tracer needs it: its Chapman-Enskog solution decays much more slowly than its
 loss rate suggests (collisions with light particles change its velocity little), and a
@@ -53,6 +53,7 @@ import numpy as np
 from ..mixture import Mixture
 from ..quadrature.brackets import nu_0, pair_geometry
 from ..quadrature.speed_grid import Resolution, SpeedBasis, collision_tables, sphere_area
+from ..resources import check_memory
 from .diffusion import DiffusionCoefficients
 from .hcs import HomogeneousCoolingState, homogeneous_cooling_state
 from .sonine import (
@@ -62,8 +63,8 @@ from .sonine import (
     FLAG_UNSTABLE_DIFFUSION,
 )
 
-__all__ = ["converged_solution", "ConvergedPoint", "solve_point", "DEFAULT_LEVEL",
-           "HCS_TOLERANCE", "CUTOFF_TOLERANCE", "MAX_CUTOFF"]
+__all__ = ["converged_solution", "ConvergedPoint", "solve_point", "cutoff_change",
+           "DEFAULT_LEVEL", "HCS_TOLERANCE", "CUTOFF_TOLERANCE", "MAX_CUTOFF"]
 
 #: resolution level of :func:`converged_solution` (:meth:`Resolution.level`); level 1
 #: doubles every count of the grid and of the quadratures (docs/converged.md: the table)
@@ -72,7 +73,7 @@ DEFAULT_LEVEL = 0
 #: below this
 HCS_TOLERANCE = 1e-12
 #: a point is accepted when extending every speed range by 1.5 changes each result by less
-#: than this (relative; see :func:`_cutoff_change`)
+#: than this (relative; see :func:`cutoff_change`)
 CUTOFF_TOLERANCE = 1e-5
 #: largest speed range, in thermal speeds of the species (c = v/v_i)
 MAX_CUTOFF = 40.0
@@ -94,7 +95,7 @@ class ConvergedPoint:
     reduced coefficients of eq. (3.23); flags (bits of FLAG_MEANINGS); diagnostics:
     Newton iterations and residual, the Galerkin residual of the diffusion systems (relative),
     the relative change of the results when the speed ranges were last widened
-    (:func:`_cutoff_change`) and the speed range of each species (in thermal speeds).
+    (:func:`cutoff_change`) and the speed range of each species (in thermal speeds).
     """
 
     bases: tuple[SpeedBasis, SpeedBasis]
@@ -360,7 +361,7 @@ def _stable(op, gram, momentum_rates) -> bool:
     return bool(np.all(ev[keep].real > 0))
 
 
-def _cutoff_change(a: ConvergedPoint, b: ConvergedPoint) -> float:
+def cutoff_change(a: ConvergedPoint, b: ConvergedPoint) -> float:
     """Largest relative change between two solutions of one point: D*, gamma_i, zeta* (over
     nu_0) relative to themselves; D_p*, D'* relative to max(|value|, 10^-2 D*); Lambda to
     max(|value|, 0.1); a_{2,i} to max(|value|, 10^-2). Coefficients that are NaN in both
@@ -404,7 +405,7 @@ def solve_point(mixture: Mixture, level: int = DEFAULT_LEVEL) -> ConvergedPoint:
             break
         cutoffs = [min(MAX_CUTOFF, c * _GROWTH) for c in cutoffs]
         wider = _solve_on_grid(mixture, geom, nu, gamma_m, zeta_m, cutoffs, level)
-        change = _cutoff_change(p, wider)
+        change = cutoff_change(p, wider)
         p = wider
         p.cutoff_change = change
         if change <= CUTOFF_TOLERANCE:
@@ -418,6 +419,12 @@ def _solve_on_grid(mixture, geom, nu, gamma_m, zeta_m, cutoffs, level) -> Conver
     d = geom.dimension
     x, m = geom.x, geom.mass
     bases = _bases(geom, gamma_m, cutoffs, level)
+    K = [b.size for b in bases]
+    # the tables of the four ordered pairs (three each, computed and weighted): 2 x 3 x 8 bytes
+    check_memory(48 * sum(K[i] ** 2 * K[j] for i in (0, 1) for j in (0, 1)),
+                 f"the converged solution at resolution {level} (speed grids of {K[0]} and "
+                 f"{K[1]} B-splines)",
+                 "each resolution level needs about 8 times the memory of the level below")
     ops = _Operators(geom, bases, level)
     u0 = tuple(b.fit(lambda v, i=i: (m[i] / (2 * np.pi * gamma_m[i])) ** (d / 2)
                      * np.exp(-m[i] * v * v / (2 * gamma_m[i]))) for i, b in enumerate(bases))
@@ -510,7 +517,8 @@ def _hcs_of(points: list[ConvergedPoint], x1, shape, maxwellian) -> HomogeneousC
     )
 
 
-def converged_solution(mixture: Mixture, level: int = DEFAULT_LEVEL) -> DiffusionCoefficients:
+def converged_solution(mixture: Mixture, level: int = DEFAULT_LEVEL, *,
+                       progress=None) -> DiffusionCoefficients:
     """D*, D_p*, D'*, Lambda and the HCS of the converged solution, for any Mixture shape.
 
     The method behind ``diffusion_coefficients(mixture, order="converged")`` (use that): the
@@ -519,11 +527,16 @@ def converged_solution(mixture: Mixture, level: int = DEFAULT_LEVEL) -> Diffusio
     zeta*, a_{2,i} and their x_1-derivatives; ``maxwellian_temperature_ratio`` for
     comparison). Points are solved one by one (:func:`solve_point`); flags as for the
     Sonine solutions, plus FLAG_NOT_CONVERGED where the grid or Newton's method did not reach
-    its tolerance (those coefficients are NaN).
+    its tolerance (those coefficients are NaN). ``progress``, if given, is called as
+    ``progress(done, total)`` after each point.
     """
     shape = mixture.shape
     flat = Mixture(*(np.reshape(v, -1) for v in mixture.as_dict().values()))
-    points = [solve_point(flat[k], level) for k in range(flat.size)]
+    points = []
+    for k in range(flat.size):
+        points.append(solve_point(flat[k], level))
+        if progress is not None:
+            progress(k + 1, flat.size)
     flags = np.array([p.flags for p in points], dtype=np.int64).reshape(shape)
     out = {k: np.array([getattr(p, k) for p in points], dtype=float).reshape(shape)
            for k in ("D_star", "D_p_star", "D_prime_star", "thermal_diffusion_factor")}
