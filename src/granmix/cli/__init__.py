@@ -3,6 +3,7 @@
 One module per command, each only parsing options and calling the library function that does
 the work: ``cli/coefficients.py`` (:func:`granmix.tables.coefficient_rows`),
 ``cli/convergence.py`` (:func:`granmix.convergence.convergence_table`),
+``cli/hcs.py`` (:func:`granmix.figures.hcs.write_hcs_distributions`),
 ``cli/segregation.py`` (:func:`granmix.tables.segregation_rows`,
 :func:`granmix.figures.phase.write_phase_diagram`), ``cli/reproduce.py``
 (:func:`granmix.figures.reproduce.reproduce`) and the ``dsmc`` group ``cli/dsmc.py``
@@ -46,6 +47,7 @@ from ..mixture import ParameterError
 from .coefficients import coefficients
 from .convergence import convergence
 from .dsmc import dsmc
+from .hcs import hcs
 from .reproduce import reproduce
 from .segregation import segregation
 
@@ -63,7 +65,7 @@ def cli(ctx: click.Context, debug: bool) -> None:
         ctx.obj["debug"] = debug
 
 
-for _command in (coefficients, convergence, dsmc, reproduce, segregation):
+for _command in (coefficients, convergence, dsmc, hcs, reproduce, segregation):
     cli.add_command(_command)
 
 

@@ -60,9 +60,21 @@ class Resolution:
         return cls(intervals=24 * f, outer=4, pair=8 * f, impact=6 * f, azimuth=6 * f)
 
 
+def _merge_first_two(a: np.ndarray, axis: int) -> np.ndarray:
+    """Sum entries 0 and 1 along ``axis``: from the clamped B-splines to the even basis."""
+    a = np.moveaxis(a, axis, 0)
+    return np.moveaxis(np.concatenate([a[:1] + a[1:2], a[2:]]), 0, axis)
+
+
 @dataclass(frozen=True)
 class SpeedBasis:
-    """Cubic B-splines on uniform clamped knots of speed v in [0, v_max].
+    """Cubic B-splines on uniform clamped knots of speed v in [0, v_max], made even.
+
+    The first two clamped B-splines enter only as their sum, so that every function of the
+    basis has zero slope at v = 0: a distribution of the velocity is a smooth even function of
+    the speed, and without this the coefficient of the first B-spline, whose weight v^{d-1}
+    vanishes at 0, would be left almost free (a spurious dip of phi at v = 0). ``size`` is
+    the number of these basis functions (``intervals + 2``).
 
     ``scale`` is the thermal speed of the species used to place the grid (v = scale * c);
     ``c_max`` the cut-off in that unit. Outer quadrature: ``outer`` Gauss points per knot
@@ -85,6 +97,12 @@ class SpeedBasis:
 
     @property
     def size(self) -> int:
+        """Basis functions (the first two clamped B-splines merged)."""
+        return self.intervals + 2
+
+    @property
+    def clamped_size(self) -> int:
+        """Clamped B-splines on the knots (the kernel's indices)."""
         return self.intervals + 3
 
     @cached_property
@@ -103,21 +121,21 @@ class SpeedBasis:
 
     @cached_property
     def sparse_values(self) -> tuple[np.ndarray, np.ndarray]:
-        """(first index, 4 values) of the B-splines at the outer nodes."""
+        """(first index, 4 values) of the clamped B-splines at the outer nodes."""
         return _speed_kernels.basis_at(self.nodes[0], self.knots, self.h, self.intervals)
 
     def design(self, v: np.ndarray, derivative: int = 0) -> np.ndarray:
         """Dense matrix B_a^{(derivative)}(v) (rows: v, columns: a); zero beyond v_max."""
         v = np.asarray(v, dtype=float)
         inside = (v >= 0) & (v <= self.v_max)
-        out = np.zeros((v.size, self.size))
-        coef = np.eye(self.size)
+        out = np.zeros((v.size, self.clamped_size))
+        coef = np.eye(self.clamped_size)
         spline = BSpline(self.knots, coef, 3, extrapolate=False)
         if derivative:
             spline = spline.derivative(derivative)
         vals = spline(np.clip(v[inside], 0.0, self.v_max))
         out[inside] = np.nan_to_num(vals)
-        return out
+        return _merge_first_two(out, 1)
 
     @cached_property
     def at_nodes(self) -> tuple[np.ndarray, np.ndarray]:
@@ -182,8 +200,13 @@ def collision_tables(kappa: float, basis_i: SpeedBasis, basis_j: SpeedBasis,
     idx1, val1 = basis_i.sparse_values
     idx2, val2 = basis_j.sparse_values
     rules = _angular_rules(d, resolution)
-    t0, t1a, t1b = _speed_kernels.pair_tables(
-        d, float(kappa), v1, w1, idx1, val1, basis_i.size, v2, w2, idx2, val2, basis_j.size,
-        basis_i.knots, basis_i.h, basis_i.intervals, *rules)
+    tables = _speed_kernels.pair_tables(
+        d, float(kappa), v1, w1, idx1, val1, basis_i.clamped_size, v2, w2, idx2, val2,
+        basis_j.clamped_size, basis_i.knots, basis_i.h, basis_i.intervals, *rules)
     factor = sphere_area(d) * sphere_area(d - 1)
-    return CollisionTables(t0 * factor, t1a * factor, t1b * factor)
+    even = []
+    for t in tables:  # to the even bases: merge the first two indices of every axis
+        for axis in range(3):
+            t = _merge_first_two(t, axis)
+        even.append(t * factor)
+    return CollisionTables(*even)

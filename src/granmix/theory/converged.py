@@ -64,7 +64,7 @@ from .sonine import (
 )
 
 __all__ = ["converged_solution", "ConvergedPoint", "solve_point", "cutoff_change",
-           "DEFAULT_LEVEL", "HCS_TOLERANCE", "CUTOFF_TOLERANCE", "MAX_CUTOFF"]
+           "hcs_distributions", "DEFAULT_LEVEL", "HCS_TOLERANCE", "CUTOFF_TOLERANCE", "MAX_CUTOFF"]
 
 #: resolution level of :func:`converged_solution` (:meth:`Resolution.level`); level 1
 #: doubles every count of the grid and of the quadratures (docs/converged.md: the table)
@@ -549,3 +549,29 @@ def converged_solution(mixture: Mixture, level: int = DEFAULT_LEVEL, *,
     return DiffusionCoefficients(
         mixture=mixture, order="converged", sonine={}, hcs=hcs, frequencies=None, flags=flags,
         reference="converged", **out)
+
+
+def hcs_distributions(mixture: Mixture, c_max: float = 6.0, points: int = 241,
+                      level: int = DEFAULT_LEVEL) -> dict[str, np.ndarray | float]:
+    r"""The converged HCS distributions of one point, each in its species' own thermal speed.
+
+    For species i, c = V/v_i with v_i = sqrt(2 T_i/m_i) (T_i the converged partial
+    temperature) and :math:`\varphi_i(c) = v_i^d f_i^{(0)}(V)/n_i`, so that the Maxwellian at
+    T_i is :math:`\varphi_M(c) = \pi^{-d/2} e^{-c^2}` for both species. Returns ``c``,
+    ``phi_1``, ``phi_2``, ``maxwellian`` (arrays of ``points`` values on [0, c_max]) and the
+    scalars ``temperature_ratio``, ``zeta_star``, ``a2_1``, ``a2_2``.
+    """
+    if mixture.shape != ():
+        raise ValueError("hcs_distributions takes one parameter point (a scalar Mixture)")
+    p = solve_point(mixture, level)
+    d = int(mixture.dimension)
+    m = pair_geometry(mixture, p.gamma[0] / p.gamma[1]).mass
+    c = np.linspace(0.0, float(c_max), int(points))
+    out: dict[str, np.ndarray | float] = {"c": c,
+                                          "maxwellian": np.pi ** (-d / 2) * np.exp(-c * c)}
+    for i in (0, 1):
+        v_i = np.sqrt(2 * p.gamma[i] / m[i])
+        out[f"phi_{i + 1}"] = v_i ** d * p.distribution(i, c * v_i)
+    out.update(temperature_ratio=p.gamma[0] / p.gamma[1], zeta_star=p.zeta / p.nu0,
+               a2_1=p.a2[0], a2_2=p.a2[1])
+    return out
