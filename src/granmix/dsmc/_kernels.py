@@ -272,6 +272,22 @@ def _impulse(d, g, gg, key, n, out):
     return n
 
 
+@njit(cache=True, inline="always")
+def collision_factors(mi, mj, alpha):
+    r"""Factors of the collision rule (2.3) for a pair of masses (m_i, m_j) and alpha_ij.
+
+    Returns (f_a, f_b, h) = (mu_ji (1 + alpha), mu_ij (1 + alpha),
+    (1 - alpha^2) m_i m_j/(m_i + m_j)), mu_ij = m_i/(m_i + m_j): with J = (sigma.g) sigma from
+    :func:`_impulse` the post-collisional velocities are w_a - f_a J and w_b + f_b J, and the
+    energy sum m_a w_a^2 + m_b w_b^2 falls by h |J|^2. The one statement of the rule that the
+    homogeneous kernel (:func:`collide_until`) and the slab kernel
+    (:func:`granmix.dsmc._slab_kernels.collide_cells`) share.
+    """
+    one_alpha = 1.0 + alpha
+    return (one_alpha * mj / (mi + mj), one_alpha * mi / (mi + mj),
+            (1.0 - alpha * alpha) * mi * mj / (mi + mj))
+
+
 TIER = ROW - 1  # column holding the tier: -1 (slow) or the slot in the fast list
 
 
@@ -516,12 +532,8 @@ def collide_until(P, d, off, masses, cls_i, cls_j, cls_K, cls_alpha, cls_update_
     FB = np.empty(ncls)
     HEAT = np.empty(ncls)
     for c in range(ncls):
-        mi = masses[cls_i[c]]
-        mj = masses[cls_j[c]]
-        one_alpha = 1.0 + cls_alpha[c]
-        FA[c] = one_alpha * mj / (mi + mj)
-        FB[c] = one_alpha * mi / (mi + mj)
-        HEAT[c] = (1.0 - cls_alpha[c] * cls_alpha[c]) * mi * mj / (mi + mj)
+        FA[c], FB[c], HEAT[c] = collision_factors(masses[cls_i[c]], masses[cls_j[c]],
+                                                  cls_alpha[c])
     # the batch: cell, a, b, acceptance uniform, time uniform, phase-B verdict
     QK = np.empty(BATCH, dtype=np.int64)
     QA = np.empty(BATCH, dtype=np.int64)
