@@ -1,0 +1,330 @@
+r"""Compiled kernels of the slab DSMC (thermal-diffusion segregation, paper Sec. 6).
+
+An internal module of :mod:`granmix.dsmc`: the plain Python API around it is
+:mod:`granmix.dsmc.slab`. It shares the homogeneous kernels' random numbers (the counter-
+based SplitMix64 streams), the impact-direction sampler ``_impulse`` and the collision rule
+``collision_factors`` of :mod:`granmix.dsmc._kernels` (imported from there, not written
+again), and their numba cache fallback (``_kernels._writable_cache_dir`` runs when that
+module is imported, before numba is: this module imports it first).
+
+Geometry and state
+------------------
+A slab 0 < z < H, periodic (or infinite) in the other d - 1 directions: those need no
+positions, only z is tracked. Particle a has its height ``Z[a]`` and its d-dimensional
+velocity ``V[a, 0:d]``, component 0 being v_z (normal to the walls), 1..d-1 tangential.
+Species are stored contiguously, particles ``off[i] <= a < off[i+1]`` of species i (0-based:
+species 1 and 2 of the paper are i = 0, 1).
+
+One time step (Strang splitting, second order in the step)
+---------------------------------------------------------
+stream dt/2 (:func:`stream`), sort into collision cells of width dz (:func:`sort_into_cells`),
+collide for dt in each cell (:func:`collide_cells`), stream dt/2. Consecutive half-streams
+are merged by the caller except where a sample is taken.
+
+Free flight (:func:`stream`) under a constant acceleration -g along z (g >= 0) is exact:
+z(t) = z + v_z t - g t^2/2, v_z(t) = v_z - g t. The first wall crossing in the remaining
+time is computed from the roots of that parabola in a cancellation-free form; at a wall the
+particle is
+
+* re-emitted (diffuse thermal wall at temperature T_w): v_z from the Rayleigh flux
+  distribution ~ |v_z| exp(-m v_z^2/2T_w), i.e. |v_z| = sqrt(-2 T_w ln u/m), pointing into
+  the gas, the d - 1 tangential components Gaussian with variance T_w/m (Box-Muller); or
+* reflected (specular wall): v_z -> -v_z.
+
+The energy each wall gives to each species, and the number of hits, are accumulated.
+
+Collisions in a cell (:func:`collide_cells`) follow the Markov jump process of the Boltzmann
+collision term restricted to the cell, exactly as the homogeneous kernel does it for the
+whole system: the pair (a, b) of class c = (i, j) collides at rate k_c |g_ab| with
+k_c = beta_d sigma_ij^{d-1}/(cell volume in particles' units), and the process is simulated
+by thinning a Poisson clock with the per-class majorant k_c (v^max_i + v^max_j) per pair,
+v^max_i the largest speed of species i in the cell (raised when a collision produces a faster
+particle; the bound needs to hold only at the times it is used). Candidates: exponential
+waiting times of total rate R = sum_c k_c P_c (v^max_i + v^max_j) (P_c pairs of the class in
+the cell), the class with probability proportional to its term, a and b uniform in their
+species (b != a), acceptance |g|/(v^max_i + v^max_j); the collision runs until the cell's
+clock passes dt (the pending candidate is discarded: memoryless, hence exact). An accepted
+pair gets the impact direction of ``_impulse`` and the velocities of rule (2.3)
+(``collision_factors``); the kinetic energy lost, (1 - alpha^2) m_i m_j/(2(m_i + m_j))
+(sigma.g)^2 per collision, is accumulated per class.
+
+Random numbers
+--------------
+``rng_state = [key_collide, key_impulse, key_wall, n_collide, n_impulse, n_wall]`` (uint64):
+three counter-based streams (draw n of stream key is SplitMix64(key + n * golden gamma), see
+:mod:`granmix.dsmc._kernels`). The same seed gives the same run, and a checkpoint stores six
+integers.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from ._kernels import _ONE, _impulse, _uniform, _uniform_pos, collision_factors
+
+#: columns of the per-bin, per-species sample sums of :func:`sample_bins`
+COUNT, VZ, VZ2, V2, V2VZ = 0, 1, 2, 3, 4
+NSUM = 5
+#: indices into the last axis of ``wall_sums`` (:func:`stream`)
+HITS, ENERGY = 0, 1
+#: the walls (first axis of ``wall_sums``)
+BOTTOM, TOP = 0, 1
+
+_TWO_PI = 2.0 * np.pi
+
+
+@njit(cache=True, inline="always")
+def _bottom_crossing(z, vz, g):
+    """Time until z(t) = z + vz t - g t^2/2 reaches 0 (inf if never; g >= 0, z >= 0).
+
+    g = 0: -z/vz for vz < 0. g > 0: the positive root of g t^2/2 - vz t - z = 0, written
+    (vz + s)/g for vz >= 0 and 2z/(s - vz) for vz < 0 (s = sqrt(vz^2 + 2 g z)), free of
+    cancellation."""
+    if g == 0.0:
+        return -z / vz if vz < 0.0 else np.inf
+    s = np.sqrt(vz * vz + 2.0 * g * max(z, 0.0))
+    if vz >= 0.0:
+        return (vz + s) / g
+    return 2.0 * z / (s - vz)
+
+
+@njit(cache=True, inline="always")
+def _top_crossing(z, vz, g, height):
+    """Time until z(t) reaches ``height`` (inf if never): the smaller positive root of
+    g t^2/2 - vz t + (H - z) = 0, 2(H - z)/(vz + sqrt(vz^2 - 2 g (H - z))), for vz > 0."""
+    if vz <= 0.0:
+        return np.inf
+    disc = vz * vz - 2.0 * g * (height - z)
+    if disc < 0.0:
+        return np.inf
+    return 2.0 * (height - z) / (vz + np.sqrt(disc))
+
+
+@njit(cache=True)
+def stream(Z, V, d, off, masses, dt, height, gravity, diffuse, wall_temperatures, rng_state,
+           wall_sums):
+    r"""Free flight of every particle for ``dt`` under the acceleration -gravity e_z, with the
+    walls at z = 0 and z = ``height`` (module docstring).
+
+    ``diffuse`` = 1: thermal walls at ``wall_temperatures = [T_bottom, T_top]`` (re-emission
+    from the wall Maxwellian flux distribution, draws from stream ``key_wall``); 0: specular.
+    ``wall_sums[w, i, HITS]`` counts the hits of species i on wall w, ``wall_sums[w, i,
+    ENERGY]`` adds the kinetic energy (1/2) m (v_out^2 - v_in^2) the wall gave (in place).
+    """
+    key = rng_state[2]
+    n = rng_state[5]
+    for i in range(off.shape[0] - 1):
+        m = masses[i]
+        for a in range(off[i], off[i + 1]):
+            z = Z[a]
+            vz = V[a, 0]
+            left = dt
+            while True:
+                tb = _bottom_crossing(z, vz, gravity)
+                tt = _top_crossing(z, vz, gravity, height)
+                th = min(tb, tt)
+                if th >= left:
+                    z += (vz - 0.5 * gravity * left) * left
+                    vz -= gravity * left
+                    z = min(max(z, 0.0), height)
+                    break
+                th = max(th, 0.0)
+                vz -= gravity * th
+                left -= th
+                w = BOTTOM if tb <= tt else TOP
+                z = 0.0 if w == BOTTOM else height
+                e_in = vz * vz
+                for k in range(1, d):
+                    e_in += V[a, k] * V[a, k]
+                if diffuse != 0:
+                    s = np.sqrt(wall_temperatures[w] / m)
+                    un = np.sqrt(-2.0 * np.log(_uniform_pos(key, n)))
+                    n += _ONE
+                    vz = s * un if w == BOTTOM else -s * un
+                    e_out = vz * vz
+                    k = 1
+                    while k < d:
+                        r = np.sqrt(-2.0 * np.log(_uniform_pos(key, n)))
+                        n += _ONE
+                        phi = _TWO_PI * _uniform(key, n)
+                        n += _ONE
+                        V[a, k] = s * r * np.cos(phi)
+                        e_out += V[a, k] * V[a, k]
+                        if k + 1 < d:
+                            V[a, k + 1] = s * r * np.sin(phi)
+                            e_out += V[a, k + 1] * V[a, k + 1]
+                        k += 2
+                else:
+                    vz = -vz
+                    e_out = e_in
+                wall_sums[w, i, HITS] += 1.0
+                wall_sums[w, i, ENERGY] += 0.5 * m * (e_out - e_in)
+            Z[a] = z
+            V[a, 0] = vz
+    rng_state[5] = n
+
+
+@njit(cache=True)
+def sort_into_cells(Z, off, dz, ncell, start, order):
+    """Counting sort of the particles by (cell, species), cell = floor(z/dz) (the last cell
+    takes z = H). Group (c, i) is ``order[start[2c + i]:start[2c + i + 1]]``; ``start`` has
+    2 ncell + 1 entries (in place)."""
+    nsp = off.shape[0] - 1
+    ngroup = ncell * nsp
+    for q in range(ngroup + 1):
+        start[q] = 0
+    for i in range(nsp):
+        for a in range(off[i], off[i + 1]):
+            c = min(int(Z[a] / dz), ncell - 1)
+            start[c * nsp + i + 1] += 1
+    for q in range(ngroup):
+        start[q + 1] += start[q]
+    fill = start[:ngroup].copy()
+    for i in range(nsp):
+        for a in range(off[i], off[i + 1]):
+            c = min(int(Z[a] / dz), ncell - 1)
+            q = c * nsp + i
+            order[fill[q]] = a
+            fill[q] += 1
+
+
+@njit(cache=True, inline="always")
+def _class_weights(cls_i, cls_j, cls_k, cnt, vm, W):
+    """Majorant rate of each class in a cell, W_c = k_c P_c (v^max_i + v^max_j) with P_c the
+    pairs of the class (n_i(n_i - 1)/2 or n_i n_j); returns their sum R (W in place)."""
+    R = 0.0
+    for c in range(cls_i.shape[0]):
+        i = cls_i[c]
+        j = cls_j[c]
+        pairs = cnt[i] * (cnt[i] - 1) * 0.5 if i == j else float(cnt[i] * cnt[j])
+        W[c] = cls_k[c] * pairs * (vm[i] + vm[j])
+        R += W[c]
+    return R
+
+
+@njit(cache=True, error_model="numpy")
+def collide_cells(V, d, masses, start, order, cls_i, cls_j, cls_k, cls_alpha, dt, rng_state,
+                  counts, loss):
+    r"""Run the collision process of every cell for a time ``dt`` (module docstring).
+
+    ``start``/``order`` from :func:`sort_into_cells` (two species); ``cls_k[c]`` is the pair
+    rate constant k_c = beta_d sigma_ij^{d-1} / (particles' cell volume) of class c =
+    (cls_i[c], cls_j[c]) (the same in every cell: cells of equal width), ``cls_alpha`` its
+    alpha_ij. ``counts += (collisions, candidates)``, ``loss[c]`` += kinetic energy lost in
+    collisions of class c; ``rng_state`` entries 0, 1, 3, 4 advance (in place).
+    """
+    ncls = cls_i.shape[0]
+    FA = np.empty(ncls)
+    FB = np.empty(ncls)
+    HEAT = np.empty(ncls)
+    for c in range(ncls):
+        FA[c], FB[c], HEAT[c] = collision_factors(masses[cls_i[c]], masses[cls_j[c]],
+                                                  cls_alpha[c])
+    key1 = rng_state[0]
+    key2 = rng_state[1]
+    n1 = rng_state[3]
+    n2 = rng_state[4]
+    g = np.empty(3)
+    J = np.empty(3)
+    vm = np.zeros(2)
+    cnt = np.zeros(2, dtype=np.int64)
+    beg = np.zeros(2, dtype=np.int64)
+    W = np.zeros(ncls)
+    ncell = (start.shape[0] - 1) // 2
+    ncoll = 0
+    ncand = 0
+    for cell in range(ncell):
+        for i in range(2):
+            beg[i] = start[2 * cell + i]
+            cnt[i] = start[2 * cell + i + 1] - beg[i]
+            top = 0.0
+            for q in range(beg[i], beg[i] + cnt[i]):
+                a = order[q]
+                w2 = 0.0
+                for m in range(d):
+                    w2 += V[a, m] * V[a, m]
+                top = max(top, w2)
+            vm[i] = np.sqrt(top) * (1.0 + 1e-12)
+        R = _class_weights(cls_i, cls_j, cls_k, cnt, vm, W)
+        if R <= 0.0:
+            continue
+        t = 0.0
+        while True:
+            t -= np.log(_uniform_pos(key1, n1)) / R
+            n1 += _ONE
+            if t > dt:
+                break
+            ncand += 1
+            x = _uniform(key1, n1) * R
+            n1 += _ONE
+            c = 0
+            acc = W[0]
+            while x >= acc and c < ncls - 1:
+                c += 1
+                acc += W[c]
+            i = cls_i[c]
+            j = cls_j[c]
+            pa = int(_uniform(key1, n1) * cnt[i])
+            n1 += _ONE
+            if i == j:
+                pb = int(_uniform(key1, n1) * (cnt[i] - 1))
+                pb += pb >= pa
+            else:
+                pb = int(_uniform(key1, n1) * cnt[j])
+            n1 += _ONE
+            a = order[beg[i] + pa]
+            b = order[beg[j] + pb]
+            g2 = 0.0
+            for m in range(d):
+                g[m] = V[a, m] - V[b, m]
+                g2 += g[m] * g[m]
+            ub = _uniform(key1, n1) * (vm[i] + vm[j])
+            n1 += _ONE
+            if ub * ub >= g2:
+                continue
+            # accepted: rule (2.3) with the impact direction of the homogeneous kernel
+            n2 = _impulse(d, g, np.sqrt(g2), key2, n2, J)
+            wa = 0.0
+            wb = 0.0
+            a2 = 0.0
+            for m in range(d):
+                V[a, m] -= FA[c] * J[m]
+                V[b, m] += FB[c] * J[m]
+                wa += V[a, m] * V[a, m]
+                wb += V[b, m] * V[b, m]
+                a2 += J[m] * J[m]
+            loss[c] += 0.5 * HEAT[c] * a2
+            ncoll += 1
+            raised = False
+            if wa > vm[i] * vm[i]:
+                vm[i] = np.sqrt(wa) * (1.0 + 1e-12)
+                raised = True
+            if wb > vm[j] * vm[j]:
+                vm[j] = np.sqrt(wb) * (1.0 + 1e-12)
+                raised = True
+            if raised:
+                R = _class_weights(cls_i, cls_j, cls_k, cnt, vm, W)
+    rng_state[3] = n1
+    rng_state[4] = n2
+    counts[0] += ncoll
+    counts[1] += ncand
+
+
+@njit(cache=True)
+def sample_bins(Z, V, d, off, dzb, nbins, sums):
+    """Add one sample of every particle to the per-bin, per-species sums (in place):
+    ``sums[b, i]`` += (1, v_z, v_z^2, |v|^2, |v|^2 v_z) over the particles of species i with
+    floor(z/dzb) = b (the last bin takes z = H)."""
+    for i in range(off.shape[0] - 1):
+        for a in range(off[i], off[i + 1]):
+            b = min(int(Z[a] / dzb), nbins - 1)
+            vz = V[a, 0]
+            v2 = 0.0
+            for m in range(d):
+                v2 += V[a, m] * V[a, m]
+            sums[b, i, COUNT] += 1.0
+            sums[b, i, VZ] += vz
+            sums[b, i, VZ2] += vz * vz
+            sums[b, i, V2] += v2
+            sums[b, i, V2VZ] += v2 * vz

@@ -1,0 +1,153 @@
+"""Slab kernels: the wall emission law, exact free flight under gravity, conservation laws
+and the collision rate (granmix.dsmc._slab_kernels)."""
+
+import math
+
+import numpy as np
+import pytest
+from scipy import stats
+
+from granmix.dsmc import _slab_kernels as SK
+from granmix.dsmc.slab import SlabConfig, _classes, _Stepper, initial_state
+from granmix.mixture import Mixture
+
+
+def _state(n, d, seed=1):
+    rng = np.random.default_rng(seed)
+    off = np.array([0, n // 2, n], dtype=np.int64)
+    rs = np.concatenate([rng.integers(0, 2**64, size=3, dtype=np.uint64),
+                         np.zeros(3, dtype=np.uint64)])
+    return rng, off, rs
+
+
+@pytest.mark.parametrize("d", [2, 3])
+def test_diffuse_wall_emits_the_maxwellian_flux_distribution(d):
+    """Every particle hits the bottom wall (T = 2) at once and flies 1e-9 after: v_z follows
+    the Rayleigh law P(v_z < v) = 1 - exp(-m v^2/2T) (KS test), the tangential components are
+    N(0, T/m), and the energy the wall gives is the sum of (1/2) m (v_out^2 - v_in^2)."""
+    n = 20000
+    rng, off, rs = _state(n, d)
+    masses = np.array([3.0, 1.0])
+    T = 2.0
+    Z = np.full(n, 1e-12)
+    V = rng.standard_normal((n, d))
+    V[:, 0] = -np.abs(V[:, 0]) - 0.1
+    m = np.repeat(masses, np.diff(off))
+    e_in = 0.5 * float(np.sum(m[:, None] * V ** 2))
+    ws = np.zeros((2, 2, 2))
+    SK.stream(Z, V, d, off, masses, 1e-9, 100.0, 0.0, 1, np.array([T, 1.0]), rs, ws)
+    assert ws[SK.BOTTOM, :, SK.HITS].sum() == n and ws[SK.TOP].sum() == 0
+    for i in range(2):
+        v = V[off[i]:off[i + 1]]
+        assert np.all(v[:, 0] > 0)
+        # the Rayleigh variable m v_z^2/(2T) is Exp(1)
+        assert stats.kstest(masses[i] * v[:, 0] ** 2 / (2 * T), "expon").pvalue > 1e-3
+        for k in range(1, d):
+            assert stats.kstest(v[:, k] / math.sqrt(T / masses[i]), "norm").pvalue > 1e-3
+    e_out = 0.5 * float(np.sum(m[:, None] * V ** 2))
+    assert ws[SK.BOTTOM, :, SK.ENERGY].sum() == pytest.approx(e_out - e_in, rel=1e-12)
+
+
+def test_free_flight_under_gravity_is_exact_with_a_specular_bounce():
+    """A particle dropped from rest at z0 bounces off the specular floor and is back at z0 at
+    rest after 2 sqrt(2 z0/g), whatever the step; halfway it is at the floor."""
+    off = np.array([0, 1, 1], dtype=np.int64)
+    rs = np.zeros(6, dtype=np.uint64)
+    g, z0 = 9.81, 1.7
+    t_fall = math.sqrt(2 * z0 / g)
+    for steps in (1, 7):
+        Z = np.array([z0])
+        V = np.zeros((1, 3))
+        ws = np.zeros((2, 2, 2))
+        for _ in range(steps):
+            SK.stream(Z, V, 3, off, np.array([1.0, 1.0]), 2 * t_fall / steps, 10.0, g, 0,
+                      np.array([1.0, 1.0]), rs, ws)
+        assert Z[0] == pytest.approx(z0, abs=1e-12)
+        assert V[0, 0] == pytest.approx(0.0, abs=1e-12)
+        assert ws[SK.BOTTOM, 0, SK.HITS] == 1
+    Z, V = np.array([z0]), np.zeros((1, 3))
+    SK.stream(Z, V, 3, off, np.array([1.0, 1.0]), 0.5 * t_fall, 10.0, g, 0,
+              np.array([1.0, 1.0]), rs, np.zeros((2, 2, 2)))
+    assert Z[0] == pytest.approx(z0 - 0.5 * g * (0.5 * t_fall) ** 2, rel=1e-14)
+
+
+def test_sort_into_cells_groups_every_particle_once():
+    rng = np.random.default_rng(2)
+    n, ncell, h = 1000, 7, 3.5
+    Z = rng.random(n) * h
+    Z[:3] = (0.0, h, h - 1e-15)
+    off = np.array([0, 400, n], dtype=np.int64)
+    start = np.zeros(2 * ncell + 1, dtype=np.int64)
+    order = np.zeros(n, dtype=np.int64)
+    SK.sort_into_cells(Z, off, h / ncell, ncell, start, order)
+    assert sorted(order) == list(range(n))
+    for c in range(ncell):
+        for i in range(2):
+            group = order[start[2 * c + i]:start[2 * c + i + 1]]
+            assert np.all((group >= off[i]) & (group < off[i + 1]))
+            assert np.all(np.minimum((Z[group] / (h / ncell)).astype(int), ncell - 1) == c)
+
+
+def _box(d, alpha, gravity=0.0, walls="specular", n=3000):
+    mix = Mixture.create(d, 0.4, 2.5, 0.6, alpha_11=alpha[0], alpha_22=alpha[1],
+                         alpha_12=alpha[2])
+    cfg = SlabConfig(mix, (1.0, 1.0), height=6.0, particles=n, gravity=gravity, walls=walls,
+                     time_step=0.2, cell_width=0.5, transient=0.0, blocks=1, block_length=1.0)
+    state = initial_state(cfg)
+    return cfg, state, _Stepper(cfg, state)
+
+
+def _energy(cfg, state):
+    m = np.repeat(cfg.masses, np.diff(state.off))
+    return (0.5 * float(np.sum(m[:, None] * state.V ** 2))
+            + float(cfg.gravity) * float(np.sum(m * state.Z)))
+
+
+@pytest.mark.parametrize("d", [2, 3])
+@pytest.mark.parametrize("gravity", [0.0, 0.7])
+def test_energy_is_conserved_or_accounted_for(d, gravity):
+    """Closed specular box, alpha = 1: kinetic + potential energy conserved to round-off
+    (streaming is exact, collisions elastic); alpha < 1: the energy falls by exactly the
+    accumulated collisional loss; diffuse walls: the change is the wall heat minus the loss.
+    Collisions conserve the momentum."""
+    for alpha, walls in (((1.0, 1.0, 1.0), "specular"), ((0.7, 0.5, 0.9), "specular"),
+                         ((0.7, 0.5, 0.9), "diffuse")):
+        cfg, state, stepper = _box(d, alpha, gravity, walls)
+        e0 = _energy(cfg, state)
+        ws, loss = np.zeros((2, 2, 2)), np.zeros(3)
+        stepper.run(100, None, np.zeros((cfg.nbins, 2, SK.NSUM)), ws, loss)
+        assert state.counts[0] > 3 * cfg.particles
+        change = _energy(cfg, state) - e0
+        expected = ws[:, :, SK.ENERGY].sum() - loss.sum()
+        assert change == pytest.approx(expected, abs=1e-9 * e0)
+        if alpha == (1.0, 1.0, 1.0):
+            assert loss.sum() == 0.0 and abs(change) < 1e-10 * e0
+        else:
+            assert loss.sum() > 0.05 * e0
+    # momentum: one collision stage alone
+    cfg, state, stepper = _box(d, (0.7, 0.5, 0.9))
+    m = np.repeat(cfg.masses, np.diff(state.off))
+    p0 = (m[:, None] * state.V).sum(0)
+    stepper.collide(np.zeros(3))
+    np.testing.assert_allclose((m[:, None] * state.V).sum(0), p0, atol=1e-10 * cfg.particles)
+
+
+@pytest.mark.parametrize("d", [2, 3])
+def test_collision_rate_of_a_uniform_gas(d):
+    """Equal elastic particles at T = 1, uniform density n_0 (lambda = 1): each collides at
+    nu = n sigma^{d-1} beta_d <|g|> = <|v|> (units of slab.py), so N nu t / 2 collisions in a
+    time t (the count is Poisson: 4 standard deviations)."""
+    mix = Mixture.create(d, 0.5, 1.0, 1.0, alpha=1.0)
+    cfg = SlabConfig(mix, (1.0, 1.0), height=4.0, particles=4000, walls="specular",
+                     time_step=0.05, cell_width=0.5, transient=0.0, blocks=1, block_length=1.0)
+    state = initial_state(cfg)
+    stepper = _Stepper(cfg, state)
+    steps = 100
+    stepper.run(steps, None, np.zeros((cfg.nbins, 2, SK.NSUM)), np.zeros((2, 2, 2)),
+                np.zeros(3))
+    mean_speed = math.sqrt(8 / math.pi) if d == 3 else math.sqrt(math.pi / 2)
+    expected = 0.5 * cfg.particles * mean_speed * steps * cfg.dt
+    assert abs(state.counts[0] - expected) < 4 * math.sqrt(expected) + 0.01 * expected
+    # the rate constants of _classes: sigma_12 = 1, k = H/(sqrt 2 N dz)
+    np.testing.assert_allclose(_classes(cfg)[2],
+                               cfg.height / (math.sqrt(2) * cfg.particles * cfg.dz))
