@@ -1,0 +1,421 @@
+r"""Thermal-diffusion segregation from the slab DSMC: profiles, Lambda, verdict, files.
+
+From the block sums of :func:`granmix.dsmc.slab.run_slab`:
+
+* **profiles** per sampling bin (:func:`profiles`): n_1, n_2 (units of the mean density n_0),
+  x_1, T_1, T_2 and T (eq. 2.5: T = sum n_i T_i / n, peculiar velocities relative to the
+  local mass-averaged velocity u_z), the kinetic P_zz, the scalar p = nT, the heat flux q_z
+  (sum (m_i/2) |V|^2 V_z) and u_z; the values from the pooled sums, the errors the standard
+  error over the blocks;
+* **Lambda** (eq. 6.1, -Lambda d ln T/dz = d ln(n_1/n_2)/dz): minus the least-squares slope
+  of ln(n_1/n_2) against ln T over the bins of the bulk window (away from the Knudsen layers
+  at the plates), computed on the pooled profiles; its error is the delete-one-block
+  jackknife (so the nonlinear ln of noisy counts adds no bias of its own);
+* **diagnostics** (:func:`steady_state`, :func:`knudsen`): the net flux of each species and
+  the energy balance (heat given by the walls minus the collisional loss) are zero within
+  their block errors, the block values do not drift (trend), the kinetic P_zz is uniform
+  (or hydrostatic, with gravity), the local Knudsen numbers lambda_local |d ln T/dz| and
+  lambda_local |d ln x_1/dz| are small along the window;
+* the **theory** at the bulk mole fraction: Lambda in the first and second Sonine
+  approximations and the converged order-N value (:func:`granmix.diffusion_coefficients`).
+
+:func:`run_segregation` runs (or resumes) a slab and writes ``profiles.csv`` and
+``result.json`` atomically (:mod:`granmix.io`).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+import warnings
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+from scipy import stats
+
+from .. import __version__
+from ..io import atomic_write_json, atomic_write_text, make_folder
+from ..mixture import Mixture
+from ..theory.diffusion import diffusion_coefficients
+from . import _slab_kernels as SK
+from .measure import SIGNIFICANCE, Estimate, block_estimate, lag1_correlation, trend
+from .slab import SLAB_KERNEL_VERSION, SlabConfig, SlabResult, run_slab
+
+__all__ = ["profiles", "fit_lambda", "bulk_window", "knudsen", "steady_state", "summarize",
+           "run_segregation", "profile_rows", "KNUDSEN_LAYER", "KNUDSEN_MAX",
+           "CONVERGED_ORDER", "PROFILE_FIELDS", "ESTIMATOR"]
+
+#: mean free paths (local, at each wall) left out of the fit window on each side
+KNUDSEN_LAYER = 3.0
+#: largest local Knudsen number along the window for a Navier-Stokes state
+KNUDSEN_MAX = 0.1
+#: the order of the Sonine expansion quoted as the converged value (docs/theory.md)
+CONVERGED_ORDER = 6
+#: fewest bins in a fit window
+MIN_WINDOW_BINS = 4
+ESTIMATOR = ("least-squares slope of ln(n1/n2) against ln T over the bins of the bulk "
+             "window of the time-averaged profiles, Lambda = -slope (eq. 6.1); error: "
+             "delete-one-block jackknife")
+
+PROFILE_FIELDS = ("n_1", "n_2", "x_1", "ln_n1_over_n2", "T_1", "T_2", "T", "p_zz", "p",
+                  "q_z", "u_z", "flux_1", "flux_2")
+
+
+def profiles(bins: np.ndarray, samples, config: SlabConfig) -> dict[str, np.ndarray]:
+    """Profiles from sample sums ``bins[..., k, i, :]`` (any leading axes, e.g. blocks) taken
+    over ``samples`` samples (shaped as the leading axes), in the units of
+    :mod:`granmix.dsmc.slab`. Keys: :data:`PROFILE_FIELDS` (flux_i = n_i u_{i,z})."""
+    b = np.asarray(bins, dtype=float)
+    s = np.asarray(samples, dtype=float)[..., None]  # against [..., bin]
+    m = config.masses
+    d = config.dimension
+    scale = config.nbins / float(config.particles)  # (particles in a bin per sample) -> n/n_0
+    cnt = b[..., SK.COUNT]
+    vz, vz2, v2, v2vz = (b[..., k] for k in (SK.VZ, SK.VZ2, SK.V2, SK.V2VZ))
+    with np.errstate(invalid="ignore", divide="ignore"):
+        mass = (m * cnt).sum(-1)
+        u = (m * vz).sum(-1) / mass
+        uu = u[..., None]
+        s2 = v2 - 2.0 * uu * vz + uu * uu * cnt  # sum |V|^2 per species
+        sz = vz2 - 2.0 * uu * vz + uu * uu * cnt  # sum V_z^2
+        heat = v2vz - uu * v2 - 2.0 * uu * vz2 + 3.0 * uu * uu * vz - uu ** 3 * cnt
+        n = cnt * scale / s[..., None]  # [..., bin, species]
+        ti = m * s2 / (d * cnt)
+        t = (m * s2).sum(-1) / (d * cnt.sum(-1))
+        ntot = n.sum(-1)
+        out = {
+            "n_1": n[..., 0], "n_2": n[..., 1], "x_1": n[..., 0] / ntot,
+            "ln_n1_over_n2": np.log(n[..., 0] / n[..., 1]),
+            "T_1": ti[..., 0], "T_2": ti[..., 1], "T": t,
+            "p_zz": (m * sz).sum(-1) * scale / s, "p": ntot * t,
+            "q_z": 0.5 * (m * heat).sum(-1) * scale / s, "u_z": u,
+            "flux_1": vz[..., 0] * scale / s, "flux_2": vz[..., 1] * scale / s,
+        }
+    return out
+
+
+def _pooled(result: SlabResult, config: SlabConfig, drop: int | None = None):
+    keep = np.ones(result.bins.shape[0], dtype=bool)
+    if drop is not None:
+        keep[drop] = False
+    return profiles(result.bins[keep].sum(0), result.samples[keep].sum(), config)
+
+
+def bin_centres(config: SlabConfig) -> np.ndarray:
+    """Heights of the sampling-bin centres."""
+    h = float(config.height)
+    return (np.arange(config.nbins) + 0.5) * h / config.nbins
+
+
+def bulk_window(prof: dict, config: SlabConfig, window=None) -> tuple[float, float]:
+    """The fit window [z_lo, z_hi]: ``window`` if given, else the slab without
+    :data:`KNUDSEN_LAYER` local mean free paths at each plate (the local mean free path
+    lambda n_0/n of the bin next to the plate)."""
+    h = float(config.height)
+    if window is not None:
+        return float(window[0]), float(window[1])
+    n = prof["n_1"] + prof["n_2"]
+    lam_bottom = 1.0 / n[0] if n[0] > 0 else h
+    lam_top = 1.0 / n[-1] if n[-1] > 0 else h
+    return KNUDSEN_LAYER * lam_bottom, h - KNUDSEN_LAYER * lam_top
+
+
+def _window_mask(config: SlabConfig, window: tuple[float, float]) -> np.ndarray:
+    z = bin_centres(config)
+    return (z >= window[0]) & (z <= window[1])
+
+
+def _slope(x: np.ndarray, y: np.ndarray) -> float:
+    ok = np.isfinite(x) & np.isfinite(y)
+    x, y = x[ok], y[ok]
+    if x.size < 2 or np.ptp(x) == 0:
+        return math.nan
+    xc = x - x.mean()
+    return float(xc @ (y - y.mean()) / (xc @ xc))
+
+
+def _jackknife(result: SlabResult, config: SlabConfig, statistic) -> Estimate:
+    """``statistic(pooled profiles)`` with its delete-one-block jackknife error."""
+    full = statistic(_pooled(result, config))
+    nb = result.bins.shape[0]
+    if nb < 2:
+        return Estimate(full, math.nan, nb)
+    loo = np.array([statistic(_pooled(result, config, drop=b)) for b in range(nb)])
+    err = math.sqrt((nb - 1) / nb * float(np.sum((loo - loo.mean()) ** 2)))
+    return Estimate(float(full), err, nb)
+
+
+def fit_lambda(result: SlabResult, config: SlabConfig, window) -> Estimate:
+    """Lambda = -d ln(n_1/n_2)/d ln T over the window (module docstring), jackknife error."""
+    mask = _window_mask(config, window)
+    return _jackknife(result, config,
+                      lambda p: -_slope(np.log(p["T"][mask]), p["ln_n1_over_n2"][mask]))
+
+
+def _local_gradient(z: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """dy/dz of the quadratic least-squares fit of y(z) (noise-robust local gradient)."""
+    ok = np.isfinite(y)
+    if ok.sum() < 3:
+        return np.full_like(z, np.nan)
+    c = np.polyfit(z[ok], y[ok], 2)
+    return 2.0 * c[0] * z + c[1]
+
+
+def knudsen(prof: dict, config: SlabConfig, window) -> dict:
+    """Local Knudsen numbers along the window: Kn_T = lambda_local |d ln T/dz| and
+    Kn_x = lambda_local |d ln x_1/dz|, lambda_local = lambda n_0/n (lambda of the mean
+    density, :mod:`granmix.dsmc.slab`), gradients from quadratic fits over the window."""
+    mask = _window_mask(config, window)
+    z = bin_centres(config)[mask]
+    n = (prof["n_1"] + prof["n_2"])[mask]
+    lam = 1.0 / n
+    with np.errstate(invalid="ignore", divide="ignore"):
+        kn_t = lam * np.abs(_local_gradient(z, np.log(prof["T"][mask])))
+        kn_x = lam * np.abs(_local_gradient(z, np.log(prof["x_1"][mask])))
+    return {"temperature_max": float(np.nanmax(kn_t)) if kn_t.size else math.nan,
+            "temperature_mean": float(np.nanmean(kn_t)) if kn_t.size else math.nan,
+            "mole_fraction_max": float(np.nanmax(kn_x)) if kn_x.size else math.nan,
+            "mole_fraction_mean": float(np.nanmean(kn_x)) if kn_x.size else math.nan,
+            "mean_free_path_range": [float(lam.min()), float(lam.max())] if lam.size
+            else [math.nan, math.nan],
+            "limit": KNUDSEN_MAX}
+
+
+def _trend_p(values: np.ndarray) -> tuple[Estimate, float]:
+    est = trend([values])
+    dof = est.n - 2
+    if dof < 1 or not (est.error > 0):
+        return est, math.nan
+    return est, float(2 * stats.t.sf(abs(est.value / est.error), dof))
+
+
+def steady_state(result: SlabResult, config: SlabConfig) -> dict:
+    """Stationarity diagnostics over the blocks, each with its p-value (a p below
+    :data:`granmix.dsmc.measure.SIGNIFICANCE` is a reason in ``reasons``):
+
+    * ``flux_i``: the net flux of species i, n_i u_{i,z} averaged over the slab (the drift of
+      its centre of mass), block estimate, zero in a steady state;
+    * ``energy_balance``: (heat given by both walls - collisional loss) per unit time and
+      area, block estimate, zero in a steady state (gravity exchanges no energy with the
+      walls), with the wall heat fluxes;
+    * ``trend_height_difference``, ``trend_temperature``: slopes against the block index of
+      the mean height of species 1 minus that of species 2 and of the mean temperature;
+    * ``lag1_correlation`` of the height difference: block values that are correlated make
+      the block error bars too small.
+    """
+    nb = result.bins.shape[0]
+    block = profiles(result.bins, result.samples, config)
+    per_block = result.bins.sum(1)  # [block, species, column]
+    z = bin_centres(config)
+    area_time = float(config.particles) / float(config.height) * result.block_time
+    reasons: list[str] = []
+    out: dict = {"blocks": nb}
+    for i in range(2):
+        est = block_estimate(np.nanmean(block[f"flux_{i + 1}"], axis=1))
+        out[f"flux_{i + 1}"] = {**est.as_dict(), "p_value": est.p_value}
+        if est.p_value < SIGNIFICANCE:
+            reasons.append(f"the net flux of species {i + 1} is not zero "
+                           f"({est.value:.3g} ± {est.error:.2g}, p = {est.p_value:.1g})")
+    q_bottom = result.walls[:, SK.BOTTOM, :, SK.ENERGY].sum(-1) / area_time
+    q_top = result.walls[:, SK.TOP, :, SK.ENERGY].sum(-1) / area_time
+    loss = result.loss.sum(-1) / area_time
+    bal = block_estimate(q_bottom + q_top - loss)
+    scale = float(np.mean(np.abs(q_bottom)) + np.mean(np.abs(q_top)) + np.mean(loss))
+    out["energy_balance"] = {
+        **bal.as_dict(), "p_value": bal.p_value,
+        "relative": bal.value / scale if scale > 0 else math.nan,
+        "wall_heat_flux_bottom": block_estimate(q_bottom).as_dict(),
+        "wall_heat_flux_top": block_estimate(q_top).as_dict(),
+        "collisional_loss": block_estimate(loss).as_dict()}
+    if bal.p_value < SIGNIFICANCE:
+        reasons.append(f"the energy balance (wall heat - collisional loss) is not zero "
+                       f"({bal.value:.3g} ± {bal.error:.2g}, p = {bal.p_value:.1g})")
+    with np.errstate(invalid="ignore", divide="ignore"):
+        cnt = per_block[:, :, SK.COUNT]
+        heights = (result.bins[..., SK.COUNT] * z[None, :, None]).sum(1) / cnt
+        hdiff = heights[:, 0] - heights[:, 1]
+        temp = np.nansum(block["T"] * (block["n_1"] + block["n_2"]), 1) / np.nansum(
+            block["n_1"] + block["n_2"], 1)
+    for key, series, what in (("trend_height_difference", hdiff,
+                               "the mean height of species 1 relative to species 2"),
+                              ("trend_temperature", temp, "the mean temperature")):
+        est, p = _trend_p(series)
+        out[key] = {**est.as_dict(), "p_value": p}
+        if p < SIGNIFICANCE:
+            reasons.append(f"{what} drifts over the blocks ({est.value:.3g} ± "
+                           f"{est.error:.2g} per block, p = {p:.1g}): not yet steady, use "
+                           "a longer --transient")
+    r1 = lag1_correlation([hdiff])
+    p_corr = float(2 * stats.norm.sf(abs(r1) * math.sqrt(nb))) if math.isfinite(r1) \
+        else math.nan
+    out["lag1_correlation"] = {"value": r1, "p_value": p_corr}
+    if r1 > 0 and p_corr < SIGNIFICANCE:
+        reasons.append(f"consecutive blocks are correlated (lag-1 correlation {r1:.2f}): "
+                       "the error bars are too small, use longer blocks")
+    if nb < 10:
+        reasons.append(f"{nb} blocks: at least 10 are needed for block error bars")
+    out["steady"] = not reasons
+    out["reasons"] = reasons
+    return out
+
+
+def _theory(mixture: Mixture, x1: float, x1_range) -> dict:
+    """Lambda of the theory at the bulk mole fraction (orders 1, 2 and CONVERGED_ORDER, the
+    paper's Maxwellian reference) and, for the converged order, over the window's x_1 range."""
+    def lam(x, order):
+        m = Mixture.create(int(mixture.dimension), x, float(mixture.mass_ratio),
+                           float(mixture.diameter_ratio), alpha_11=float(mixture.alpha_11),
+                           alpha_22=float(mixture.alpha_22), alpha_12=float(mixture.alpha_12))
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)
+            return float(diffusion_coefficients(m, order=order).Lambda)
+
+    out = {"mole_fraction": x1, "first_sonine": lam(x1, 1), "second_sonine": lam(x1, 2),
+           f"order_{CONVERGED_ORDER}": lam(x1, CONVERGED_ORDER),
+           "converged_order": CONVERGED_ORDER, "reference": "maxwellian"}
+    out["converged_over_window_mole_fractions"] = [lam(float(x), CONVERGED_ORDER)
+                                                   for x in x1_range]
+    return out
+
+
+def _regime(value: float, error: float, valid: bool) -> str:
+    if not valid or not (math.isfinite(value) and math.isfinite(error)):
+        return "undecided"
+    if abs(value) < 2.0 * error:
+        return "undecided"
+    return "BNE" if value > 0 else "RBNE"
+
+
+def summarize(result: SlabResult, config: SlabConfig, window=None) -> dict:
+    """Lambda, diagnostics, theory and run information of a slab run (pure, no I/O)."""
+    pooled = _pooled(result, config)
+    win = bulk_window(pooled, config, window)
+    mask = _window_mask(config, win)
+    reasons: list[str] = []
+    if mask.sum() < MIN_WINDOW_BINS:
+        reasons.append(f"the fit window [{win[0]:.3g}, {win[1]:.3g}] holds {int(mask.sum())} "
+                       f"bins (at least {MIN_WINDOW_BINS}): the slab is too thin for its "
+                       "Knudsen layers, use a larger --height")
+    lam = fit_lambda(result, config, win) if mask.sum() >= 2 else Estimate(math.nan,
+                                                                            math.nan, 0)
+    steady = steady_state(result, config)
+    reasons.extend(steady["reasons"])
+    kn = knudsen(pooled, config, win) if mask.sum() >= 3 else {"temperature_max": math.nan,
+                                                              "mole_fraction_max": math.nan}
+    for key, what in (("temperature_max", "temperature"), ("mole_fraction_max",
+                                                           "mole fraction")):
+        if not (kn[key] <= KNUDSEN_MAX):
+            reasons.append(f"the local Knudsen number of the {what} reaches {kn[key]:.3g} "
+                           f"in the window (> {KNUDSEN_MAX}): not a Navier-Stokes state")
+    x1 = pooled["x_1"][mask]
+    t = pooled["T"][mask]
+    z = bin_centres(config)[mask]
+    # momentum balance: d P_zz/dz = -rho g (uniform P_zz without gravity)
+    rho = (config.masses[0] * pooled["n_1"] + config.masses[1] * pooled["n_2"])[mask]
+    pz = _jackknife(result, config, lambda p: _slope(z, p["p_zz"][mask]))
+    expected = -float(config.gravity) * float(np.mean(rho)) if rho.size else math.nan
+    p_mean = float(np.mean(pooled["p_zz"][mask])) if mask.any() else math.nan
+    width = float(win[1] - win[0])
+    momentum = {"slope": pz.as_dict(), "expected_slope": expected,
+                "relative_change_over_window": (pz.value - expected) * width / p_mean,
+                "relative_change_error": pz.error * width / p_mean,
+                "anisotropy_mean": float(np.mean((pooled["p_zz"] - pooled["p"])[mask]
+                                                 / pooled["p"][mask])) if mask.any()
+                else math.nan}
+    if pz.error > 0 and abs(pz.value - expected) > 4.0 * pz.error and \
+            abs(momentum["relative_change_over_window"]) > 0.01:
+        reasons.append("P_zz is not uniform (hydrostatic) along the window: "
+                       f"relative change {momentum['relative_change_over_window']:.3g} ± "
+                       f"{momentum['relative_change_error']:.2g}")
+    valid = not reasons
+    x1_bulk = float(np.mean(x1)) if x1.size else math.nan
+    theory = (_theory(config.mixture, x1_bulk, [float(x1.min()), float(x1.max())])
+              if x1.size and 0 < x1_bulk < 1 else {})
+    conv = theory.get(f"order_{CONVERGED_ORDER}", math.nan)
+    cfg = result.config
+    n_total = float(sum(result.species_counts))
+    return {
+        "granmix_version": __version__,
+        "slab_kernel_version": SLAB_KERNEL_VERSION,
+        "command": "segregation",
+        "status": "steady" if valid else "not a result",
+        "reasons": reasons,
+        "thermal_diffusion_factor": {"value": lam.value, "error": lam.error,
+                                     "blocks": lam.n, "valid": valid},
+        "regime": _regime(lam.value, lam.error, valid),
+        "regime_convention": "Lambda > 0: BNE (species 1 rises to the cold plate relative "
+                             "to species 2); labels as in the paper for sigma_1 >= sigma_2",
+        "mole_fraction_bulk": x1_bulk,
+        "mole_fraction_range_bulk": [float(x1.min()), float(x1.max())] if x1.size else None,
+        "temperature_range_bulk": [float(t.min()), float(t.max())] if t.size else None,
+        "window": {"z": [float(win[0]), float(win[1])], "bins": int(mask.sum()),
+                   "rule": (f"{KNUDSEN_LAYER:g} local mean free paths from each plate left out"
+                            if window is None else "given")},
+        "knudsen": kn,
+        "momentum_balance": momentum,
+        "steady_state": steady,
+        "theory": theory,
+        "deviation_from_converged_in_errors": ((lam.value - conv) / lam.error
+                                               if lam.error > 0 else math.nan),
+        "estimator": ESTIMATOR,
+        "run_length": {"blocks": int(result.bins.shape[0]), "block_time": result.block_time,
+                       "transient_time": cfg["resolved"]["transient_time"],
+                       "time_step": cfg["resolved"]["time_step"], "steps": result.steps,
+                       "samples": float(result.samples.sum()),
+                       "diffusion_time_estimate": cfg["resolved"]["diffusion_time_estimate"],
+                       "collisions_per_particle": 2.0 * result.collisions / n_total},
+        "collisions": result.collisions,
+        "candidates": result.candidates,
+        "acceptance": result.collisions / result.candidates if result.candidates else None,
+        "species_counts": list(result.species_counts),
+        "particles_per_cell": n_total / cfg["resolved"]["cells"],
+        "config": cfg,
+        "units": "length: mean free path at the mean density, lambda = 1/(sqrt(2) beta_d n "
+                 "sigma_12^(d-1)); mass m_2 = 1; temperature: that of the wall temperatures; "
+                 "density n_0; time lambda sqrt(m_2/T_unit)",
+    }
+
+
+def profile_rows(result: SlabResult, config: SlabConfig) -> list[dict]:
+    """One row per sampling bin: z, then every profile value and its block standard error."""
+    pooled = _pooled(result, config)
+    block = profiles(result.bins, result.samples, config)
+    nb = result.bins.shape[0]
+    rows = []
+    for k, zk in enumerate(bin_centres(config)):
+        row = {"z": float(zk)}
+        for key in PROFILE_FIELDS:
+            row[key] = float(pooled[key][k])
+            vals = block[key][:, k]
+            vals = vals[np.isfinite(vals)]
+            row[key + "_error"] = (float(np.std(vals, ddof=1) / math.sqrt(vals.size))
+                                   if vals.size > 1 and nb > 1 else math.nan)
+        rows.append(row)
+    return rows
+
+
+def _csv(rows: list[dict]) -> str:
+    names = list(rows[0])
+    lines = [",".join(names)]
+    for r in rows:
+        lines.append(",".join("" if not math.isfinite(r[n]) else f"{r[n]:.10g}" for n in names))
+    return "\n".join(lines) + "\n"
+
+
+def run_segregation(config: SlabConfig, out: str | Path, resume: bool = False,
+                    window=None, progress: Callable[[int, int], None] | None = None) -> dict:
+    """Run (or resume, from ``out/checkpoint.npz``) the slab of ``config``; write
+    ``out/profiles.csv`` and ``out/result.json`` atomically; return the summary."""
+    out = Path(out)
+    make_folder(out)
+    cp = out / "checkpoint.npz"
+    if not resume and cp.exists():
+        cp.unlink()
+    t0 = time.perf_counter()
+    result = run_slab(config, checkpoint=str(cp), resume=resume, progress=progress)
+    summary = summarize(result, config, window)
+    summary["wall_time_s_this_invocation"] = time.perf_counter() - t0
+    atomic_write_text(out / "profiles.csv", _csv(profile_rows(result, config)))
+    atomic_write_json(out / "result.json", summary)
+    return summary

@@ -1,0 +1,125 @@
+"""The slab run (granmix.dsmc.slab): equilibrium and heat-conduction profiles, determinism,
+checkpoints and resume, input validation."""
+
+import numpy as np
+import pytest
+from scipy import stats
+
+from granmix.dsmc.segregation import profile_rows, profiles
+from granmix.dsmc.slab import SlabConfig, run_slab
+from granmix.mixture import Mixture, ParameterError
+
+
+def _one_species(d=3):
+    """Two mechanically identical species: a one-component elastic gas."""
+    return Mixture.create(d, 0.5, 1.0, 1.0, alpha=1.0)
+
+
+def _small(mix, walls=(1.0, 1.0), **kw):
+    args = dict(height=5.0, particles=2000, transient=20.0, blocks=10, block_length=10.0,
+                bins=10, seed=4)
+    args.update(kw)
+    return SlabConfig(mix, walls, **args)
+
+
+def test_equal_wall_temperatures_give_a_uniform_equilibrium_gas():
+    """Diffuse walls both at T = 1.2, alpha = 1: the stationary state is the equilibrium,
+    uniform density and T = 1.2 in every bin (chi^2 of the bins against the block errors,
+    p > 1e-4) and no heat flux."""
+    cfg = _small(_one_species(), (1.2, 1.2))
+    res = run_slab(cfg)
+    rows = profile_rows(res, cfg)
+    n = np.array([r["n_1"] + r["n_2"] for r in rows])
+    n_err = np.array([np.hypot(r["n_1_error"], r["n_2_error"]) for r in rows])
+    t = np.array([r["T"] for r in rows])
+    t_err = np.array([r["T_error"] for r in rows])
+    q = np.array([r["q_z"] for r in rows])
+    q_err = np.array([r["q_z_error"] for r in rows])
+    dof = len(rows)
+    assert stats.chi2.sf(np.sum(((n - 1.0) / n_err) ** 2), dof) > 1e-4
+    assert stats.chi2.sf(np.sum(((t - 1.2) / t_err) ** 2), dof) > 1e-4
+    assert stats.chi2.sf(np.sum((q / q_err) ** 2), dof) > 1e-4
+    # the test can fail: the same profiles are far from a wrong temperature
+    assert stats.chi2.sf(np.sum(((t - 1.25) / t_err) ** 2), dof) < 1e-6
+
+
+@pytest.mark.parametrize("d", [2, 3])
+def test_hot_bottom_plate_conducts_heat_upwards(d):
+    """T_bottom = 2 > T_top = 1: T falls with height, q_z > 0 in every bin, the heat flux is
+    uniform (elastic gas, steady) and equals the heat the bottom wall gives, P_zz uniform."""
+    cfg = _small(_one_species(d), (2.0, 1.0), blocks=10, block_length=20.0)
+    res = run_slab(cfg)
+    pooled = profiles(res.bins.sum(0), res.samples.sum(), cfg)
+    rows = profile_rows(res, cfg)
+    t = pooled["T"]
+    assert t[0] > t[len(t) // 2] > t[-1]
+    assert 1.0 < t[-1] < t[0] < 2.0  # temperature jumps at both walls
+    q = pooled["q_z"]
+    q_err = np.array([r["q_z_error"] for r in rows])
+    assert np.all(q > 4 * q_err)
+    q_wall = res.walls[:, 0, :, 1].sum() / (cfg.particles / cfg.height * res.block_time
+                                           * res.bins.shape[0])
+    q_mean = float(np.mean(q))
+    assert abs(q_wall - q_mean) < 0.05 * q_mean
+    assert stats.chi2.sf(np.sum(((q - q_mean) / q_err) ** 2), len(q) - 1) > 1e-4
+    p = pooled["p_zz"]
+    p_err = np.array([r["p_zz_error"] for r in rows])
+    assert stats.chi2.sf(np.sum(((p - p.mean()) / p_err) ** 2), len(p) - 1) > 1e-4
+
+
+def test_gravity_gives_the_barometric_profile_in_equilibrium():
+    """Equal wall temperatures and gravity: n(z) ~ exp(-m g z/T) for each species (the
+    heavier one falls off faster), T uniform."""
+    mix = Mixture.create(3, 0.5, 2.0, 1.0, alpha=1.0)
+    cfg = _small(mix, (1.0, 1.0), gravity=0.2, blocks=10, block_length=10.0)
+    res = run_slab(cfg)
+    pooled = profiles(res.bins.sum(0), res.samples.sum(), cfg)
+    z = (np.arange(cfg.nbins) + 0.5) * cfg.height / cfg.nbins
+    for key, m in (("n_1", 2.0), ("n_2", 1.0)):
+        slope = np.polyfit(z, np.log(pooled[key]), 1)[0]
+        assert slope == pytest.approx(-m * 0.2, rel=0.1)
+
+
+def test_same_seed_same_run_and_resume_gives_the_straight_run(tmp_path):
+    cfg = _small(_one_species(2), (1.5, 1.0), transient=10.0, blocks=3, block_length=5.0)
+    straight = run_slab(cfg)
+    cp = str(tmp_path / "cp.npz")
+    calls = []
+
+    def stop_after_two(done, total):
+        calls.append(done)
+        if len(calls) == 2:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        run_slab(cfg, checkpoint=cp, progress=stop_after_two)
+    resumed = run_slab(cfg, checkpoint=cp, resume=True)
+    for name in ("bins", "samples", "walls", "loss"):
+        np.testing.assert_array_equal(getattr(resumed, name), getattr(straight, name))
+    assert (resumed.collisions, resumed.steps) == (straight.collisions, straight.steps)
+    # a damaged checkpoint is ignored (the run starts again: the same numbers)
+    (tmp_path / "cp.npz").write_bytes(b"not a zip")
+    again = run_slab(cfg, checkpoint=cp, resume=True)
+    np.testing.assert_array_equal(again.bins, straight.bins)
+    # a checkpoint of another configuration is refused
+    other = _small(_one_species(2), (1.5, 1.0), transient=10.0, blocks=3, block_length=5.0,
+                   seed=5)
+    with pytest.raises(ParameterError, match="different run"):
+        run_slab(other, checkpoint=cp, resume=True)
+
+
+@pytest.mark.parametrize("kw, match", [
+    (dict(wall_temperatures=(1.0, -1.0)), "wall_temperatures"),
+    (dict(height=0.0), "height"),
+    (dict(gravity=-1.0), "gravity"),
+    (dict(walls="sticky"), "walls"),
+    (dict(particles=3), "species"),
+    (dict(blocks=0), "blocks"),
+    (dict(time_step=float("nan")), "time_step"),
+    (dict(cell_width=1e-6), "cells"),
+])
+def test_bad_configurations_are_refused(kw, match):
+    args = dict(wall_temperatures=(1.5, 1.0))
+    args.update(kw)
+    with pytest.raises(ParameterError, match=match):
+        SlabConfig(_one_species(), **args)
