@@ -1,7 +1,10 @@
 """``dsmc`` command group: DSMC of the homogeneous cooling state (paper, Sec. 4).
 
 Commands: ``hcs`` (T_1/T_2, a_2, zeta* of a mixture), ``self-diffusion`` (mechanically
-equivalent particles) and ``tracer-diffusion`` (the paper's tracer scheme, x_1 -> 0). Each
+equivalent particles), ``tracer-diffusion`` (the paper's tracer scheme, x_1 -> 0) and
+``segregation`` (the slab between two plates, Lambda of eq. 6.1: :mod:`granmix.dsmc.slab`,
+:mod:`granmix.dsmc.segregation`; it writes ``result.json`` and ``profiles.csv``, its
+checkpoint is ``--out/checkpoint.npz``). Each of the first three
 runs a pilot that measures the relaxation and correlation times, plans the run length from
 them (:mod:`granmix.dsmc.policy`; every run-length option overrides the plan), runs the
 replicas and writes ``plan.json``, ``result.json`` (estimates, error bars, verdict, run length
@@ -27,6 +30,7 @@ import click
 from ..dsmc.parallel import default_workers
 from ..dsmc.policy import PILOT_PARTICLES
 from ..dsmc.run import TIME_MODES
+from ..dsmc.slab import WALLS
 from ..dsmc.study import (
     COMMANDS,
     command_mixture,
@@ -274,8 +278,144 @@ def _run_with_progress(command, plan, replicas, out_dir, resume, workers, schedu
 
 @click.group(name="dsmc")
 def dsmc():
-    """Direct simulation Monte Carlo of the homogeneous cooling state (paper, Sec. 4)."""
+    """Direct simulation Monte Carlo: the homogeneous cooling state (paper, Sec. 4) and the
+    segregation between two plates (Sec. 6)."""
+
+
+
+
+def _pair(name: str, text: str) -> tuple[float, float]:
+    """``A,B`` as two floats (a --wall-temperatures or --window value)."""
+    parts = str(text).split(",")
+    try:
+        if len(parts) != 2:
+            raise ValueError
+        return float(parts[0]), float(parts[1])
+    except ValueError:
+        raise click.BadParameter(f"{name} must be two numbers A,B, got {text!r}") from None
+
+
+@click.command(name="segregation")
+@memory_option
+@click.option("--wall-temperatures", default="1.5,1", show_default=True,
+              metavar="T_BOTTOM,T_TOP", help="Temperatures of the plates at z = 0 and z = H.")
+@click.option("--height", type=float, default=20.0, show_default=True,
+              help="H in mean free paths at the mean density, lambda = 1/(sqrt(2) pi n "
+                   "sigma_12^2) (d = 3), 1/(2 sqrt(2) n sigma_12) (d = 2).")
+@click.option("--gravity", type=float, default=0.0, show_default=True,
+              help="Acceleration g along -z, in units T/(m_2 lambda).")
+@click.option("--walls", type=click.Choice(WALLS), default="diffuse", show_default=True,
+              help="diffuse: thermal walls; specular: elastic reflection.")
+@click.option("--particles", type=int, default=20_000, show_default=True,
+              help="Simulated particles (both species).")
+@click.option("--time-step", type=float, default=None,
+              help="Delta t [default: 0.2 of the shortest local mean free time].")
+@click.option("--cell-width", type=float, default=None,
+              help="Delta z in mean free paths [default: 0.25 of the shortest local one].")
+@click.option("--bins", type=int, default=None,
+              help="Sampling bins across H [default: 2 per mean free path].")
+@click.option("--transient", type=float, default=None,
+              help="Time discarded before the blocks [default: 5 diffusion times H^2/(pi^2 "
+                   "D_12)].")
+@click.option("--blocks", type=int, default=20, show_default=True,
+              help="Measurement blocks (>= 10 for block error bars).")
+@click.option("--block-length", type=float, default=None,
+              help="Block length [default: 2 diffusion times].")
+@click.option("--window", default=None, metavar="Z_LO,Z_HI",
+              help="Fit window in mean free paths [default: 3 local mean free paths from "
+                   "each plate left out].")
+@click.option("--seed", type=int, default=0, show_default=True)
+@click.option("--out", type=click.Path(file_okay=False), default=None,
+              help="Output directory (default results/dsmc/segregation).")
+@click.option("--resume", is_flag=True, help="Continue an interrupted run.")
+@click.option("--quiet", is_flag=True, help="No progress bar.")
+@mixture_options(single=True)
+@click.pass_context
+def segregation(ctx, wall_temperatures, height, gravity, walls, particles, time_step,
+                cell_width, bins, transient, blocks, block_length, window, seed, out, resume,
+                quiet, **options):
+    """Thermal-diffusion segregation between two plates: slab DSMC, Lambda of eq. (6.1)
+    against the theory (docs/segregation_dsmc.md)."""
+    from rich.progress import (
+        BarColumn,
+        Progress,
+        TextColumn,
+        TimeElapsedColumn,
+        TimeRemainingColumn,
+    )
+
+    from ..dsmc.segregation import run_segregation
+    from ..dsmc.slab import SlabConfig
+
+    out_dir = Path(out) if out else Path("results") / "dsmc" / "segregation"
+    mix = single_mixture_from_options(options, "dsmc segregation")
+    config = SlabConfig(mix, _pair("--wall-temperatures", wall_temperatures), height=height,
+                        particles=particles, gravity=gravity, walls=walls,
+                        time_step=time_step, cell_width=cell_width, bins=bins,
+                        transient=transient, blocks=blocks, block_length=block_length,
+                        seed=seed)
+    win = _pair("--window", window) if window is not None else None
+    if win is not None and not (0 <= win[0] < win[1] <= height):
+        raise ParameterError(f"--window must satisfy 0 <= Z_LO < Z_HI <= H = {height:g}, "
+                             f"got {window}")
+    columns = (TextColumn("[bold]dsmc segregation"), BarColumn(), TextColumn("steps"),
+               TimeElapsedColumn(), TextColumn("ETA"), TimeRemainingColumn())
+    with Progress(*columns, disable=quiet, transient=False) as bar:
+        task = bar.add_task("segregation", total=1)
+
+        def progress(done, total):
+            bar.update(task, completed=done, total=total)
+
+        try:
+            summary = run_segregation(config, out_dir, resume=resume, window=win,
+                                      progress=progress)
+        except KeyboardInterrupt:
+            bar.stop()
+            click.echo(f"interrupted; the checkpoint is {out_dir / 'checkpoint.npz'}, "
+                       "continue with the same options and --resume", err=True)
+            ctx.exit(130)
+    _print_segregation(summary)
+    click.echo(f"wrote {out_dir / 'result.json'} and {out_dir / 'profiles.csv'}")
+    if summary["status"] != "steady":
+        click.echo("NOT A RESULT — Lambda above is not a measurement:", err=True)
+        for reason in summary["reasons"]:
+            click.echo(f"  - {reason}", err=True)
+        ctx.exit(EXIT_NOT_CONVERGED)
+
+
+def _print_segregation(summary: dict) -> None:
+    from rich.console import Console
+    from rich.table import Table
+
+    lam = summary["thermal_diffusion_factor"]
+    th = summary["theory"]
+    kn = summary["knudsen"]
+    win = summary["window"]["z"]
+    cfg = summary["config"]
+    table = Table(title=f"granmix dsmc segregation: {sum(summary['species_counts'])} "
+                        f"particles, H = {cfg['height']:g}, walls "
+                        f"{cfg['wall_temperatures'][0]:g}/{cfg['wall_temperatures'][1]:g}, "
+                        f"{summary['run_length']['blocks']} blocks")
+    for col in ("quantity", "value"):
+        table.add_column(col)
+    shown = _fmt(lam["value"], lam["error"]) if lam["valid"] else \
+        f"{_fmt(lam['value'])} (not a result)"
+    table.add_row("Lambda (DSMC)", shown)
+    for key, name in (("first_sonine", "Lambda[1]"), ("second_sonine", "Lambda[2]"),
+                      (f"order_{th.get('converged_order')}",
+                       f"Lambda[{th.get('converged_order')}] (converged)")):
+        if key in th:
+            table.add_row(name, _fmt(th[key]))
+    table.add_row("regime", summary["regime"])
+    table.add_row("bulk x1", _fmt(summary["mole_fraction_bulk"]))
+    tr = summary["temperature_range_bulk"] or [math.nan, math.nan]
+    table.add_row("bulk T range", f"{_fmt(tr[0])} – {_fmt(tr[1])}")
+    table.add_row("window z", f"{win[0]:.3g} – {win[1]:.3g} ({summary['window']['bins']} bins)")
+    table.add_row("Knudsen max (T, x1)", f"{_fmt(kn.get('temperature_max'))}, "
+                                         f"{_fmt(kn.get('mole_fraction_max'))}")
+    Console(stderr=False).print(table)
 
 
 for _name in COMMANDS:
     dsmc.add_command(_make_command(_name))
+dsmc.add_command(segregation)
