@@ -1,4 +1,5 @@
-r"""Compiled DSMC kernels (the only module of granmix that imports numba).
+r"""Compiled kernels of the homogeneous DSMC (with ``_slab_kernels``, which shares their
+collision rule, the only modules of granmix that import numba).
 
 An internal module: the plain Python API around it is :mod:`granmix.dsmc.run`. Only
 ``benchmarks/dsmc.py`` imports it from outside the package, because it measures these kernels

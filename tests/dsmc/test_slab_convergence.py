@@ -1,0 +1,43 @@
+"""Time-step and cell-size convergence of the slab DSMC (docs/segregation_dsmc.md,
+"Convergence").
+
+The observable is the heat flux q through an elastic one-component slab (d = 2, H = 5 mean
+free paths, diffuse walls at T = 4 and 1), measured from the energy the walls exchange. The
+converged value Q0 comes from the long runs of the docs (extrapolation of Delta z -> 0 and
+Delta t -> 0). A scheme of order p has errors e(h)/e(h/2) = 2^p: the tests ask for a ratio
+well above 2, the value of a first-order scheme.
+"""
+
+import numpy as np
+import pytest
+
+from granmix.dsmc.slab import SlabConfig, run_slab
+from granmix.mixture import Mixture
+
+#: q(Delta t, Delta z -> 0) of the set-up, from the docs' runs (about +-0.0007)
+Q0 = 1.2666
+
+
+def _heat_flux(time_step, cell_width, particles=2000, time=2000.0):
+    mix = Mixture.create(2, 0.5, 1.0, 1.0, alpha=1.0)
+    cfg = SlabConfig(mix, (4.0, 1.0), height=5.0, particles=particles, time_step=time_step,
+                     cell_width=cell_width, transient=20.0, block_length=time / 10, blocks=10,
+                     bins=10, seed=11)
+    res = run_slab(cfg)
+    area_time = cfg.particles / cfg.height * res.block_time
+    q = 0.5 * (res.walls[:, 0, :, 1].sum(-1) - res.walls[:, 1, :, 1].sum(-1)) / area_time
+    return float(q.mean()), float(q.std(ddof=1) / np.sqrt(q.size))
+
+
+@pytest.mark.parametrize("kind, coarse, fine, fixed, min_ratio", [
+    ("cell", 1.25, 0.625, 0.05, 2.5),
+    ("step", 0.5, 0.25, 0.15625, 2.3),
+])
+def test_errors_fall_faster_than_first_order(kind, coarse, fine, fixed, min_ratio):
+    if kind == "cell":
+        (q1, e1), (q2, e2) = _heat_flux(fixed, coarse), _heat_flux(fixed, fine)
+    else:
+        (q1, e1), (q2, e2) = _heat_flux(coarse, fixed), _heat_flux(fine, fixed)
+    err1, err2 = q1 - Q0, q2 - Q0
+    assert err1 > 5 * e1  # the coarse error is resolved
+    assert err2 > 0 and err1 / err2 > min_ratio, (q1, e1, q2, e2)
