@@ -19,6 +19,9 @@ def test_segregation_writes_the_result_and_the_profiles(tmp_path, capsys):
     assert code == (0 if data["status"] == "steady" else 3)
     lam = data["thermal_diffusion_factor"]
     assert set(lam) >= {"value", "error"} and lam["error"] > 0
+    # the block error widened for the correlation of consecutive blocks
+    assert lam["factor"] >= 1.0
+    assert lam["error"] == pytest.approx(lam["factor"] * lam["error_independent_blocks"])
     assert data["regime"] in ("BNE", "RBNE", "undecided")
     assert 0.4 < data["mole_fraction_bulk"] < 0.6
     t_lo, t_hi = data["temperature_range_bulk"]

@@ -123,3 +123,37 @@ def test_bad_configurations_are_refused(kw, match):
     args.update(kw)
     with pytest.raises(ParameterError, match=match):
         SlabConfig(_one_species(), **args)
+
+
+def _ou_block_means(rng, series, blocks, block_over_tau, steps=40):
+    """Block means of unit Ornstein-Uhlenbeck processes (correlation time tau), blocks of
+    ``block_over_tau`` tau: the slab's slow concentration mode seen through its blocks."""
+    a = np.exp(-block_over_tau / steps)
+    x = rng.standard_normal(series)
+    out = np.zeros((series, blocks))
+    for k in range(blocks * steps):
+        x = a * x + np.sqrt(1 - a * a) * rng.standard_normal(series)
+        out[:, k // steps] += x / steps
+    return out
+
+
+def test_the_correlation_factor_makes_correlated_block_errors_honest():
+    """1000 series of 20 block means of an OU mode with blocks of 1 correlation time (lag-1
+    correlation ~ 0.45, the slab's case): the naive standard errors give chi^2/dof = 3.4 for
+    the means (true mean 0), the widened ones 1.0-1.25 (Monte Carlo of the docs: 1.14;
+    the chi^2/dof of 1000 values has a relative error of about 5 %). Independent blocks are
+    widened by less than 15 % on average."""
+    from granmix.dsmc.segregation import correlation_factor
+
+    rng = np.random.default_rng(7)
+    b = _ou_block_means(rng, 1000, 20, 1.0)
+    naive = b.std(1, ddof=1) / np.sqrt(20)
+    factors = np.array([correlation_factor(v)["factor"] for v in b])
+    z_naive = b.mean(1) / naive
+    z_wide = z_naive / factors
+    assert np.mean(z_naive ** 2) > 2.5
+    assert 0.95 < np.mean(z_wide ** 2) < 1.25
+    white = rng.standard_normal((300, 20))
+    f_white = np.array([correlation_factor(v)["factor"] for v in white])
+    assert np.all(f_white >= 1.0) and np.mean(f_white) < 1.15
+    assert correlation_factor(np.arange(20.0))["clipped"]  # a pure drift: not correctable

@@ -401,6 +401,9 @@ def _print_segregation(summary: dict) -> None:
     shown = _fmt(lam["value"], lam["error"]) if lam["valid"] else \
         f"{_fmt(lam['value'])} (not a result)"
     table.add_row("Lambda (DSMC)", shown)
+    if lam["valid"]:
+        table.add_row("error widened for block correlation",
+                      f"x{lam['factor']:.3g} (lag-1 {lam['lag1_correlation_corrected']:.2f})")
     for key, name in (("first_sonine", "Lambda[1]"), ("second_sonine", "Lambda[2]"),
                       (f"order_{th.get('converged_order')}",
                        f"Lambda[{th.get('converged_order')}] (converged)")):

@@ -10,7 +10,8 @@ From the block sums of :func:`granmix.dsmc.slab.run_slab`:
 * **Lambda** (eq. 6.1, -Lambda d ln T/dz = d ln(n_1/n_2)/dz): minus the least-squares slope
   of ln(n_1/n_2) against ln T over the bins of the bulk window (away from the Knudsen layers
   at the plates), computed on the pooled profiles; its error is the delete-one-block
-  jackknife (so the nonlinear ln of noisy counts adds no bias of its own);
+  jackknife (so the nonlinear ln of noisy counts adds no bias of its own), widened for the
+  correlation of consecutive blocks (:func:`correlation_factor`);
 * **diagnostics** (:func:`steady_state`, :func:`knudsen`): the net flux of each species and
   the energy balance (heat given by the walls minus the collisional loss) are zero within
   their block errors, the block values do not drift (trend), the kinetic P_zz is uniform
@@ -44,7 +45,8 @@ from .slab import SLAB_KERNEL_VERSION, SlabConfig, SlabResult, run_slab
 
 __all__ = ["profiles", "fit_lambda", "bulk_window", "knudsen", "steady_state", "summarize",
            "run_segregation", "profile_rows", "KNUDSEN_LAYER", "KNUDSEN_MAX",
-           "CONVERGED_ORDER", "PROFILE_FIELDS", "ESTIMATOR"]
+           "CONVERGED_ORDER", "PROFILE_FIELDS", "ESTIMATOR", "correlation_factor",
+           "CORRELATION_CLIP"]
 
 #: mean free paths (local, at each wall) left out of the fit window on each side
 KNUDSEN_LAYER = 3.0
@@ -56,7 +58,9 @@ CONVERGED_ORDER = 6
 MIN_WINDOW_BINS = 4
 ESTIMATOR = ("least-squares slope of ln(n1/n2) against ln T over the bins of the bulk "
              "window of the time-averaged profiles, Lambda = -slope (eq. 6.1); error: "
-             "delete-one-block jackknife")
+             "delete-one-block jackknife widened by sqrt((1 + r)/(1 - r)), r the "
+             "bias-corrected lag-1 correlation of the jackknife pseudo-values clipped to "
+             "[0, 0.9]")
 
 PROFILE_FIELDS = ("n_1", "n_2", "x_1", "ln_n1_over_n2", "T_1", "T_2", "T", "p_zz", "p",
                   "q_z", "u_z", "flux_1", "flux_2")
@@ -135,19 +139,62 @@ def _slope(x: np.ndarray, y: np.ndarray) -> float:
     return float(xc @ (y - y.mean()) / (xc @ xc))
 
 
-def _jackknife(result: SlabResult, config: SlabConfig, statistic) -> Estimate:
-    """``statistic(pooled profiles)`` with its delete-one-block jackknife error."""
+#: the lag-1 correlation used to widen block errors is clipped to [0, CORRELATION_CLIP]
+CORRELATION_CLIP = 0.9
+
+
+def correlation_factor(values) -> dict:
+    r"""Widening of the standard error of the mean of a block series for correlation between
+    consecutive blocks (docs/segregation_dsmc.md, "Error bars").
+
+    The slowest concentration mode of the slab relaxes in about the diffusion time tau_D,
+    and the default blocks are 2 tau_D long, so consecutive blocks are not independent. For
+    an AR(1) series of lag-1 correlation r the variance of the mean of n values is
+    (1 + r)/(1 - r) times the naive s^2/n (large n); for block means of an Ornstein-Uhlenbeck
+    mode (lag-k correlation r e^{-(k-1) L/tau}) the true factor 1 + 2r/(1 - e^{-L/tau}) is
+    smaller, so the AR(1) factor is on the safe side. r is the sample lag-1 correlation
+    r_hat (:func:`granmix.dsmc.measure.lag1_correlation`) corrected for its bias
+    E[r_hat] ~ r - (1 + 4r)/n: r_c = (n r_hat + 1)/(n - 4), clipped to
+    [0, :data:`CORRELATION_CLIP`]. A Monte Carlo of Ornstein-Uhlenbeck block means (n = 20,
+    L/tau = 1, 2, 4, independent) gives chi^2/dof of the widened errors 1.14, 1.09, 1.07,
+    0.93 (the naive errors: 3.4, 2.0, 1.5, 1.1).
+
+    Returns ``{"lag1_correlation": r_hat, "lag1_correlation_corrected": r_c, "factor":
+    sqrt((1 + r_c)/(1 - r_c)), "clipped": r_c reached the upper clip}``."""
+    v = np.asarray(values, dtype=float)
+    v = v[np.isfinite(v)]
+    n = v.size
+    r_hat = lag1_correlation([v]) if n >= 6 else math.nan
+    if not math.isfinite(r_hat):
+        return {"lag1_correlation": r_hat, "lag1_correlation_corrected": math.nan,
+                "factor": 1.0, "clipped": False}
+    r_c = (n * r_hat + 1.0) / (n - 4.0)
+    clipped = r_c >= CORRELATION_CLIP
+    r_use = min(max(r_c, 0.0), CORRELATION_CLIP)
+    return {"lag1_correlation": r_hat, "lag1_correlation_corrected": r_c,
+            "factor": math.sqrt((1.0 + r_use) / (1.0 - r_use)), "clipped": bool(clipped)}
+
+
+def _jackknife(result: SlabResult, config: SlabConfig, statistic) -> tuple[Estimate, dict]:
+    """``statistic(pooled profiles)`` with its delete-one-block jackknife error, widened by
+    :func:`correlation_factor` of the jackknife pseudo-values n S - (n - 1) S_{-b} (whose
+    standard error of the mean is the jackknife error). Returns (estimate, error record:
+    the uncorrected error, the correlations and the factor)."""
     full = statistic(_pooled(result, config))
     nb = result.bins.shape[0]
     if nb < 2:
-        return Estimate(full, math.nan, nb)
+        return Estimate(full, math.nan, nb), {"error_independent_blocks": math.nan,
+                                              **correlation_factor([])}
     loo = np.array([statistic(_pooled(result, config, drop=b)) for b in range(nb)])
     err = math.sqrt((nb - 1) / nb * float(np.sum((loo - loo.mean()) ** 2)))
-    return Estimate(float(full), err, nb)
+    corr = correlation_factor(nb * full - (nb - 1) * loo)
+    return (Estimate(float(full), err * corr["factor"], nb),
+            {"error_independent_blocks": err, **corr})
 
 
-def fit_lambda(result: SlabResult, config: SlabConfig, window) -> Estimate:
-    """Lambda = -d ln(n_1/n_2)/d ln T over the window (module docstring), jackknife error."""
+def fit_lambda(result: SlabResult, config: SlabConfig, window) -> tuple[Estimate, dict]:
+    """Lambda = -d ln(n_1/n_2)/d ln T over the window (module docstring): the estimate with
+    its correlation-corrected jackknife error, and the error record of :func:`_jackknife`."""
     mask = _window_mask(config, window)
     return _jackknife(result, config,
                       lambda p: -_slope(np.log(p["T"][mask]), p["ln_n1_over_n2"][mask]))
@@ -201,8 +248,9 @@ def steady_state(result: SlabResult, config: SlabConfig) -> dict:
       walls), with the wall heat fluxes;
     * ``trend_height_difference``, ``trend_temperature``: slopes against the block index of
       the mean height of species 1 minus that of species 2 and of the mean temperature;
-    * ``lag1_correlation`` of the height difference: block values that are correlated make
-      the block error bars too small.
+    * ``lag1_correlation`` of the height difference, reported: the correlation of the
+      blocks is accounted for in the error of Lambda (:func:`correlation_factor`), which
+      :func:`summarize` checks.
     """
     nb = result.bins.shape[0]
     block = profiles(result.bins, result.samples, config)
@@ -250,9 +298,6 @@ def steady_state(result: SlabResult, config: SlabConfig) -> dict:
     p_corr = float(2 * stats.norm.sf(abs(r1) * math.sqrt(nb))) if math.isfinite(r1) \
         else math.nan
     out["lag1_correlation"] = {"value": r1, "p_value": p_corr}
-    if r1 > 0 and p_corr < SIGNIFICANCE:
-        reasons.append(f"consecutive blocks are correlated (lag-1 correlation {r1:.2f}): "
-                       "the error bars are too small, use longer blocks")
     if nb < 10:
         reasons.append(f"{nb} blocks: at least 10 are needed for block error bars")
     out["steady"] = not reasons
@@ -297,8 +342,14 @@ def summarize(result: SlabResult, config: SlabConfig, window=None) -> dict:
         reasons.append(f"the fit window [{win[0]:.3g}, {win[1]:.3g}] holds {int(mask.sum())} "
                        f"bins (at least {MIN_WINDOW_BINS}): the slab is too thin for its "
                        "Knudsen layers, use a larger --height")
-    lam = fit_lambda(result, config, win) if mask.sum() >= 2 else Estimate(math.nan,
-                                                                            math.nan, 0)
+    lam, lam_err = (fit_lambda(result, config, win) if mask.sum() >= 2 else
+                    (Estimate(math.nan, math.nan, 0), {"error_independent_blocks": math.nan,
+                                                       **correlation_factor([])}))
+    if lam_err["clipped"]:
+        reasons.append("consecutive blocks are too strongly correlated for the error bar of "
+                       "Lambda (bias-corrected lag-1 correlation "
+                       f"{lam_err['lag1_correlation_corrected']:.2f} >= {CORRELATION_CLIP}): "
+                       "use longer blocks (--block-length)")
     steady = steady_state(result, config)
     reasons.extend(steady["reasons"])
     kn = knudsen(pooled, config, win) if mask.sum() >= 3 else {"temperature_max": math.nan,
@@ -313,7 +364,7 @@ def summarize(result: SlabResult, config: SlabConfig, window=None) -> dict:
     z = bin_centres(config)[mask]
     # momentum balance: d P_zz/dz = -rho g (uniform P_zz without gravity)
     rho = (config.masses[0] * pooled["n_1"] + config.masses[1] * pooled["n_2"])[mask]
-    pz = _jackknife(result, config, lambda p: _slope(z, p["p_zz"][mask]))
+    pz, _ = _jackknife(result, config, lambda p: _slope(z, p["p_zz"][mask]))
     expected = -float(config.gravity) * float(np.mean(rho)) if rho.size else math.nan
     p_mean = float(np.mean(pooled["p_zz"][mask])) if mask.any() else math.nan
     width = float(win[1] - win[0])
@@ -342,7 +393,7 @@ def summarize(result: SlabResult, config: SlabConfig, window=None) -> dict:
         "status": "steady" if valid else "not a result",
         "reasons": reasons,
         "thermal_diffusion_factor": {"value": lam.value, "error": lam.error,
-                                     "blocks": lam.n, "valid": valid},
+                                     "blocks": lam.n, "valid": valid, **lam_err},
         "regime": _regime(lam.value, lam.error, valid),
         "regime_convention": "Lambda > 0: BNE (species 1 rises to the cold plate relative "
                              "to species 2); labels as in the paper for sigma_1 >= sigma_2",
