@@ -60,6 +60,7 @@ def test_a_slab_too_thin_for_its_knudsen_layers_is_not_a_result(tmp_path, capsys
     (["--alpha", "1.5"], "alpha must be"),
     (["--height", "-2"], "height must be"),
     (["--window", "5,2"], "--window must satisfy"),
+    (["--thermostat-temperature", "1"], "needs some alpha_ij < 1"),
     (["--mole-fraction", "0.2,0.5"], "takes one mixture point"),
     (["--particles", "100000000", "--max-memory", "10M"], "needs about"),
 ])

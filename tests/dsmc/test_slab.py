@@ -117,6 +117,8 @@ def test_same_seed_same_run_and_resume_gives_the_straight_run(tmp_path):
     (dict(blocks=0), "blocks"),
     (dict(time_step=float("nan")), "time_step"),
     (dict(cell_width=1e-6), "cells"),
+    (dict(thermostat_temperature=-1.0), "thermostat_temperature"),
+    (dict(thermostat_temperature=1.0), "alpha_ij < 1"),
 ])
 def test_bad_configurations_are_refused(kw, match):
     args = dict(wall_temperatures=(1.5, 1.0))
@@ -157,3 +159,38 @@ def test_the_correlation_factor_makes_correlated_block_errors_honest():
     f_white = np.array([correlation_factor(v)["factor"] for v in white])
     assert np.all(f_white >= 1.0) and np.mean(f_white) < 1.15
     assert correlation_factor(np.arange(20.0))["clipped"]  # a pure drift: not correctable
+
+
+def test_the_thermostat_keeps_a_granular_gas_at_its_temperature():
+    """Specular walls, alpha = 0.8, m_1/m_2 = 2, white-noise thermostat at T_th = 1: the gas
+    stays homogeneous at T = T_th with the HCS temperature ratio gamma (the thermostat's D_i
+    balance each species' cooling at the mean density). Tolerances: 4 block errors plus
+    0.5 % for the Maxwellian cooling rate behind D_i (the fourth cumulant a_2 ~ -0.01 of the
+    driven state changes zeta by -3a_2/16, T by about +0.3 %; measured T = 1.006 +- 0.003).
+    The energy balance (thermostat heat = collisional loss) holds within its errors and T
+    shows no trend. Without the thermostat the same gas would cool by Haff's law,
+    T = 1/(1 + zeta t/2)^2 with zeta = 0.16: T = 0.15 after the transient alone."""
+    from granmix.dsmc.measure import block_estimate
+    from granmix.dsmc.segregation import steady_state
+    from granmix.theory.hcs import homogeneous_cooling_state
+
+    mix = Mixture.create(3, 0.5, 2.0, 1.0, alpha=0.8)
+    cfg = SlabConfig(mix, (1.0, 1.0), height=5.0, particles=3000, walls="specular",
+                     transient=20.0, blocks=10, block_length=20.0, bins=5, seed=3,
+                     thermostat_temperature=1.0)
+    res = run_slab(cfg)
+    tot = res.bins.sum(1)  # [block, species, column], the whole slab
+    n, s2 = tot[..., 0], tot[..., 3]  # mean velocity ~ 0 in a closed box
+    ti = cfg.masses * s2 / (3 * n)
+    t = block_estimate((cfg.masses * s2).sum(-1) / (3 * n.sum(-1)))
+    gamma = block_estimate(ti[:, 0] / ti[:, 1])
+    hcs_gamma = float(homogeneous_cooling_state(mix).temperature_ratio)
+    assert abs(t.value - 1.0) < 4 * t.error + 0.005, t
+    assert abs(gamma.value - hcs_gamma) < 4 * gamma.error + 0.005, (gamma, hcs_gamma)
+    assert abs(gamma.value - 1.0) > 10 * gamma.error  # the ratio is resolved, not trivial
+    diag = steady_state(res, cfg)
+    assert diag["energy_balance"]["p_value"] > 1e-3
+    assert diag["energy_balance"]["thermostat_heat"]["value"] > 0
+    assert diag["trend_temperature"]["p_value"] > 1e-3
+    pooled = profiles(res.bins.sum(0), res.samples.sum(), cfg)
+    assert np.all(np.abs(pooled["n_1"] + pooled["n_2"] - 1.0) < 0.03)  # homogeneous

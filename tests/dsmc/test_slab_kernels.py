@@ -88,11 +88,12 @@ def test_sort_into_cells_groups_every_particle_once():
             assert np.all(np.minimum((Z[group] / (h / ncell)).astype(int), ncell - 1) == c)
 
 
-def _box(d, alpha, gravity=0.0, walls="specular", n=3000):
+def _box(d, alpha, gravity=0.0, walls="specular", n=3000, thermostat=None):
     mix = Mixture.create(d, 0.4, 2.5, 0.6, alpha_11=alpha[0], alpha_22=alpha[1],
                          alpha_12=alpha[2])
     cfg = SlabConfig(mix, (1.0, 1.0), height=6.0, particles=n, gravity=gravity, walls=walls,
-                     time_step=0.2, cell_width=0.5, transient=0.0, blocks=1, block_length=1.0)
+                     time_step=0.2, cell_width=0.5, transient=0.0, blocks=1, block_length=1.0,
+                     thermostat_temperature=thermostat)
     state = initial_state(cfg)
     return cfg, state, _Stepper(cfg, state)
 
@@ -108,17 +109,20 @@ def _energy(cfg, state):
 def test_energy_is_conserved_or_accounted_for(d, gravity):
     """Closed specular box, alpha = 1: kinetic + potential energy conserved to round-off
     (streaming is exact, collisions elastic); alpha < 1: the energy falls by exactly the
-    accumulated collisional loss; diffuse walls: the change is the wall heat minus the loss.
-    Collisions conserve the momentum."""
-    for alpha, walls in (((1.0, 1.0, 1.0), "specular"), ((0.7, 0.5, 0.9), "specular"),
-                         ((0.7, 0.5, 0.9), "diffuse")):
-        cfg, state, stepper = _box(d, alpha, gravity, walls)
+    accumulated collisional loss; diffuse walls: the change is the wall heat minus the loss;
+    with the thermostat, plus the energy of its kicks. Collisions conserve the momentum."""
+    for alpha, walls, th in (((1.0, 1.0, 1.0), "specular", None),
+                             ((0.7, 0.5, 0.9), "specular", None),
+                             ((0.7, 0.5, 0.9), "diffuse", None),
+                             ((0.7, 0.5, 0.9), "diffuse", 1.0)):
+        cfg, state, stepper = _box(d, alpha, gravity, walls, thermostat=th)
         e0 = _energy(cfg, state)
-        ws, loss = np.zeros((2, 2, 2)), np.zeros(3)
-        stepper.run(100, None, np.zeros((cfg.nbins, 2, SK.NSUM)), ws, loss)
+        ws, loss, heat = np.zeros((2, 2, 2)), np.zeros(3), np.zeros(2)
+        stepper.run(100, None, np.zeros((cfg.nbins, 2, SK.NSUM)), ws, loss, heat)
         assert state.counts[0] > 3 * cfg.particles
+        assert (heat.min() > 0.01 * e0) if th else not heat.any()
         change = _energy(cfg, state) - e0
-        expected = ws[:, :, SK.ENERGY].sum() - loss.sum()
+        expected = ws[:, :, SK.ENERGY].sum() - loss.sum() + heat.sum()
         assert change == pytest.approx(expected, abs=1e-9 * e0)
         if alpha == (1.0, 1.0, 1.0):
             assert loss.sum() == 0.0 and abs(change) < 1e-10 * e0

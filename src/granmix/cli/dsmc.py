@@ -306,6 +306,10 @@ def _pair(name: str, text: str) -> tuple[float, float]:
               help="Acceleration g along -z, in units T/(m_2 lambda).")
 @click.option("--walls", type=click.Choice(WALLS), default="diffuse", show_default=True,
               help="diffuse: thermal walls; specular: elastic reflection.")
+@click.option("--thermostat-temperature", type=float, default=None, metavar="T_TH",
+              help="Bulk white-noise thermostat whose strength per species balances the "
+                   "homogeneous cooling at the mean density and temperature T_TH (needs "
+                   "alpha < 1; docs/segregation_dsmc.md) [default: none].")
 @click.option("--particles", type=int, default=20_000, show_default=True,
               help="Simulated particles (both species).")
 @click.option("--time-step", type=float, default=None,
@@ -331,9 +335,9 @@ def _pair(name: str, text: str) -> tuple[float, float]:
 @click.option("--quiet", is_flag=True, help="No progress bar.")
 @mixture_options(single=True)
 @click.pass_context
-def segregation(ctx, wall_temperatures, height, gravity, walls, particles, time_step,
-                cell_width, bins, transient, blocks, block_length, window, seed, out, resume,
-                quiet, **options):
+def segregation(ctx, wall_temperatures, height, gravity, walls, thermostat_temperature,
+                particles, time_step, cell_width, bins, transient, blocks, block_length,
+                window, seed, out, resume, quiet, **options):
     """Thermal-diffusion segregation between two plates: slab DSMC, Lambda of eq. (6.1)
     against the theory (docs/segregation_dsmc.md)."""
     from rich.progress import (
@@ -353,7 +357,7 @@ def segregation(ctx, wall_temperatures, height, gravity, walls, particles, time_
                         particles=particles, gravity=gravity, walls=walls,
                         time_step=time_step, cell_width=cell_width, bins=bins,
                         transient=transient, blocks=blocks, block_length=block_length,
-                        seed=seed)
+                        seed=seed, thermostat_temperature=thermostat_temperature)
     win = _pair("--window", window) if window is not None else None
     if win is not None and not (0 <= win[0] < win[1] <= height):
         raise ParameterError(f"--window must satisfy 0 <= Z_LO < Z_HI <= H = {height:g}, "
@@ -395,7 +399,9 @@ def _print_segregation(summary: dict) -> None:
     table = Table(title=f"granmix dsmc segregation: {sum(summary['species_counts'])} "
                         f"particles, H = {cfg['height']:g}, walls "
                         f"{cfg['wall_temperatures'][0]:g}/{cfg['wall_temperatures'][1]:g}, "
-                        f"{summary['run_length']['blocks']} blocks")
+                        f"{summary['run_length']['blocks']} blocks"
+                        + (f", thermostat T = {cfg['thermostat_temperature']:g}"
+                           if cfg.get("thermostat_temperature") is not None else ""))
     for col in ("quantity", "value"):
         table.add_column(col)
     shown = _fmt(lam["value"], lam["error"]) if lam["valid"] else \

@@ -48,12 +48,23 @@ pair gets the impact direction of ``_impulse`` and the velocities of rule (2.3)
 (``collision_factors``); the kinetic energy lost, (1 - alpha^2) m_i m_j/(2(m_i + m_j))
 (sigma.g)^2 per collision, is accumulated per class.
 
+Bulk stochastic thermostat (:func:`thermostat_kicks`, optional)
+----------------------------------------------------------------
+White-noise forcing: every velocity component of a particle of species i receives the
+increment of a Wiener process, dv = sqrt(2 D_i) dW, i.e. the Fokker-Planck term
+D_i nabla_v^2 f_i added to the Boltzmann equation; over a time tau the kick is Gaussian with
+variance 2 D_i tau per component (exact) and gives on average m_i d D_i tau of kinetic energy
+(accumulated per species). It acts on velocities only, like the collisions, and is split
+symmetrically around them: kick dt/2, collide dt, kick dt/2, inside the stream halves.
+:mod:`granmix.dsmc.slab` chooses D_i.
+
 Random numbers
 --------------
 ``rng_state = [key_collide, key_impulse, key_wall, n_collide, n_impulse, n_wall]`` (uint64):
 three counter-based streams (draw n of stream key is SplitMix64(key + n * golden gamma), see
 :mod:`granmix.dsmc._kernels`). The same seed gives the same run, and a checkpoint stores six
-integers.
+integers. The thermostat's Gaussian kicks draw from the wall stream (each draw is used once,
+so walls and kicks sharing it stay independent).
 """
 
 from __future__ import annotations
@@ -328,3 +339,36 @@ def sample_bins(Z, V, d, off, dzb, nbins, sums):
             sums[b, i, VZ2] += vz * vz
             sums[b, i, V2] += v2
             sums[b, i, V2VZ] += v2 * vz
+
+
+@njit(cache=True)
+def thermostat_kicks(V, d, off, masses, kick_variance, rng_state, energy):
+    """White-noise thermostat over a time tau (module docstring): every velocity component of
+    species i gets a Gaussian increment of variance ``kick_variance[i]`` = 2 D_i tau (Box-Muller
+    from the wall stream, ``rng_state`` entry 5 advances); ``energy[i]`` += the kinetic energy
+    given to species i (in place)."""
+    key = rng_state[2]
+    n = rng_state[5]
+    for i in range(off.shape[0] - 1):
+        s = np.sqrt(kick_variance[i])
+        if s == 0.0:
+            continue
+        m = masses[i]
+        e = 0.0
+        for a in range(off[i], off[i + 1]):
+            k = 0
+            while k < d:
+                r = np.sqrt(-2.0 * np.log(_uniform_pos(key, n)))
+                n += _ONE
+                phi = _TWO_PI * _uniform(key, n)
+                n += _ONE
+                dv = s * r * np.cos(phi)
+                e += dv * (2.0 * V[a, k] + dv)
+                V[a, k] += dv
+                if k + 1 < d:
+                    dv = s * r * np.sin(phi)
+                    e += dv * (2.0 * V[a, k + 1] + dv)
+                    V[a, k + 1] += dv
+                k += 2
+        energy[i] += 0.5 * m * e
+    rng_state[5] = n

@@ -243,9 +243,9 @@ def steady_state(result: SlabResult, config: SlabConfig) -> dict:
 
     * ``flux_i``: the net flux of species i, n_i u_{i,z} averaged over the slab (the drift of
       its centre of mass), block estimate, zero in a steady state;
-    * ``energy_balance``: (heat given by both walls - collisional loss) per unit time and
-      area, block estimate, zero in a steady state (gravity exchanges no energy with the
-      walls), with the wall heat fluxes;
+    * ``energy_balance``: (heat given by both walls and by the thermostat - collisional
+      loss) per unit time and area, block estimate, zero in a steady state (gravity
+      exchanges no energy with the walls), with the wall heat fluxes;
     * ``trend_height_difference``, ``trend_temperature``: slopes against the block index of
       the mean height of species 1 minus that of species 2 and of the mean temperature;
     * ``lag1_correlation`` of the height difference, reported: the correlation of the
@@ -268,16 +268,20 @@ def steady_state(result: SlabResult, config: SlabConfig) -> dict:
     q_bottom = result.walls[:, SK.BOTTOM, :, SK.ENERGY].sum(-1) / area_time
     q_top = result.walls[:, SK.TOP, :, SK.ENERGY].sum(-1) / area_time
     loss = result.loss.sum(-1) / area_time
-    bal = block_estimate(q_bottom + q_top - loss)
-    scale = float(np.mean(np.abs(q_bottom)) + np.mean(np.abs(q_top)) + np.mean(loss))
+    bulk = result.thermostat.sum(-1) / area_time
+    bal = block_estimate(q_bottom + q_top + bulk - loss)
+    scale = float(np.mean(np.abs(q_bottom)) + np.mean(np.abs(q_top)) + np.mean(loss)
+                  + np.mean(bulk))
     out["energy_balance"] = {
         **bal.as_dict(), "p_value": bal.p_value,
         "relative": bal.value / scale if scale > 0 else math.nan,
         "wall_heat_flux_bottom": block_estimate(q_bottom).as_dict(),
         "wall_heat_flux_top": block_estimate(q_top).as_dict(),
-        "collisional_loss": block_estimate(loss).as_dict()}
+        "collisional_loss": block_estimate(loss).as_dict(),
+        "thermostat_heat": block_estimate(bulk).as_dict()}
     if bal.p_value < SIGNIFICANCE:
-        reasons.append(f"the energy balance (wall heat - collisional loss) is not zero "
+        reasons.append(f"the energy balance (wall + thermostat heat - collisional loss) is "
+                       "not zero "
                        f"({bal.value:.3g} ± {bal.error:.2g}, p = {bal.p_value:.1g})")
     with np.errstate(invalid="ignore", divide="ignore"):
         cnt = per_block[:, :, SK.COUNT]
@@ -410,6 +414,13 @@ def summarize(result: SlabResult, config: SlabConfig, window=None) -> dict:
         "deviation_from_converged_in_errors": ((lam.value - conv) / lam.error
                                                if lam.error > 0 else math.nan),
         "estimator": ESTIMATOR,
+        "thermostat": ({"temperature": cfg["thermostat_temperature"],
+                        "diffusivities": cfg["resolved"]["thermostat_diffusivities"],
+                        "theory_has_thermostat": False,
+                        "note": "white-noise kicks balancing the homogeneous cooling at the "
+                                "mean density; the paper's transport coefficients are those "
+                                "of the undriven gas"}
+                       if cfg.get("thermostat_temperature") is not None else None),
         "run_length": {"blocks": int(result.bins.shape[0]), "block_time": result.block_time,
                        "transient_time": cfg["resolved"]["transient_time"],
                        "time_step": cfg["resolved"]["time_step"], "steps": result.steps,

@@ -21,6 +21,18 @@ Only n_0 sigma_12^{d-1} enters the dilute (Boltzmann) gas, so the pair rate cons
 class (i, j) in a cell of width dz is k_ij = (sigma_ij/sigma_12)^{d-1} H/(sqrt(2) N dz)
 (per simulated pair, times |g|).
 
+Bulk thermostat (optional, docs/segregation_dsmc.md)
+----------------------------------------------------
+``thermostat_temperature = T_th`` adds white-noise kicks (:func:`_slab_kernels.thermostat_kicks`)
+with a strength D_i per species chosen so that, in the homogeneous state at the mean density
+n_0 and temperature T_th, each species' kicks give exactly the energy its collisions lose:
+m_i d D_i = (d/2) zeta_i T_i, i.e. D_i = zeta^(0) gamma_i T_th/(2 m_i), with zeta^(0) =
+zeta* nu_0 and gamma_i = T_i/T of the homogeneous cooling state (eqs. b12-b14 with a
+Maxwellian reference, :func:`granmix.theory.hcs.homogeneous_cooling_state`) and nu_0 of
+eq. (3.24) at n_0, T_th. A homogeneous gas so driven is stationary at T = T_th with the HCS
+temperature ratio (to the accuracy of the Maxwellian cooling rate). The paper's theory has no
+thermostat: its transport coefficients are those of the freely cooling gas.
+
 Stages and checkpoints
 ----------------------
 The transient (``transient`` time units) is cut into chunks of at most one block, then come
@@ -103,6 +115,10 @@ class SlabConfig:
         Steps between samples inside a block.
     seed
         Root seed (the generator of :func:`granmix.dsmc.run.replica_generator`, replica 0).
+    thermostat_temperature
+        None (no bulk heating) or T_th > 0: the white-noise thermostat that balances the
+        homogeneous cooling at the mean density and T_th (module docstring); needs some
+        alpha_ij < 1.
     """
 
     mixture: Mixture
@@ -119,6 +135,7 @@ class SlabConfig:
     block_length: float | None = None
     sample_every: int = 2
     seed: int = 0
+    thermostat_temperature: float | None = None
 
     def __post_init__(self) -> None:
         m = self.mixture
@@ -153,6 +170,15 @@ class SlabConfig:
             v = getattr(self, name)
             if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < low:
                 raise ParameterError(f"{name} must be an integer >= {low}, got {v!r}")
+        th = self.thermostat_temperature
+        if th is not None:
+            if not _finite_positive(th):
+                raise ParameterError("thermostat_temperature must be a finite number in "
+                                     f"(0, inf), got {th!r}")
+            if min(float(m.alpha_11), float(m.alpha_22), float(m.alpha_12)) >= 1.0:
+                raise ParameterError("the thermostat balances collisional cooling: it needs "
+                                     "some alpha_ij < 1 (elastic particles do not cool)")
+            object.__setattr__(self, "thermostat_temperature", float(th))
         if self.bins is not None and (isinstance(self.bins, bool)
                                       or not isinstance(self.bins, (int, np.integer))
                                       or self.bins < 3):
@@ -239,8 +265,29 @@ class SlabConfig:
         full, rest = divmod(total, self.block_steps)
         return [self.block_steps] * full + ([rest] if rest else [])
 
+    def thermostat_diffusivities(self) -> np.ndarray:
+        """(D_1, D_2) of the white-noise thermostat (velocity diffusivities, the kick variance
+        per component is 2 D_i tau), zeros without one: D_i = zeta^(0) gamma_i T_th/(2 m_i)
+        (module docstring); n_0 sigma_12^{d-1} = 1/(sqrt 2 beta_d) in the units of λ."""
+        th = self.thermostat_temperature
+        if th is None:
+            return np.zeros(2)
+        from ..mixture import collision_frequency_nu_0
+        from ..theory.hcs import homogeneous_cooling_state
+
+        hcs = homogeneous_cooling_state(self.mixture)
+        m1, m2 = self.masses
+        nu0 = float(collision_frequency_nu_0(self.dimension,
+                                             1.0 / mean_free_path_factor(self.dimension),
+                                             th, m1, m2, 1.0))
+        zeta = float(hcs.zeta_star) * nu0
+        gam = np.array([float(hcs.gamma_1), float(hcs.gamma_2)])
+        return zeta * gam * th / (2.0 * self.masses)
+
     def as_dict(self) -> dict:
         d = asdict(self)
+        if self.thermostat_temperature is None:
+            del d["thermostat_temperature"]  # fingerprints of runs without one unchanged
         d["mixture"] = {k: v.item() for k, v in self.mixture.as_dict().items()}
         d["wall_temperatures"] = list(self.wall_temperatures)
         d["resolved"] = {"time_step": self.dt, "cell_width": self.dz, "cells": self.cells,
@@ -249,6 +296,9 @@ class SlabConfig:
                          "block_steps": self.block_steps,
                          "diffusion_time_estimate": diffusion_time_estimate(self),
                          **self.local_scales()}
+        if self.thermostat_temperature is not None:
+            d["resolved"]["thermostat_diffusivities"] = [float(x) for x in
+                                                         self.thermostat_diffusivities()]
         return d
 
     def fingerprint(self) -> str:
@@ -349,30 +399,42 @@ class _Stepper:
         self.order = np.zeros(state.Z.shape[0], dtype=np.int64)
         self.walls_t = np.array(config.wall_temperatures, dtype=float)
         self.diffuse = 1 if config.walls == "diffuse" else 0
+        self.kick_variance = config.thermostat_diffusivities() * config.dt  # 2 D_i (dt/2)
+        self.thermostat = config.thermostat_temperature is not None
 
     def stream(self, dt: float, wall_sums: np.ndarray) -> None:
         SK.stream(self.s.Z, self.s.V, self.d, self.s.off, self.masses, dt,
                   float(self.c.height), float(self.c.gravity), self.diffuse, self.walls_t,
                   self.s.rng_state, wall_sums)
 
-    def collide(self, loss: np.ndarray) -> None:
+    def collide(self, loss: np.ndarray, heat: np.ndarray | None = None) -> None:
+        """The velocity part of the step: [thermostat dt/2], collisions for dt,
+        [thermostat dt/2] (``heat[i]`` += thermostat energy given to species i)."""
+        heat = np.zeros(2) if heat is None else heat
+        if self.thermostat:
+            SK.thermostat_kicks(self.s.V, self.d, self.s.off, self.masses, self.kick_variance,
+                                self.s.rng_state, heat)
         SK.sort_into_cells(self.s.Z, self.s.off, self.c.dz, self.c.cells, self.start,
                            self.order)
         cls_i, cls_j, cls_k, cls_alpha = self.cls
         SK.collide_cells(self.s.V, self.d, self.masses, self.start, self.order, cls_i, cls_j,
                          cls_k, cls_alpha, self.c.dt, self.s.rng_state, self.s.counts, loss)
+        if self.thermostat:
+            SK.thermostat_kicks(self.s.V, self.d, self.s.off, self.masses, self.kick_variance,
+                                self.s.rng_state, heat)
 
     def run(self, steps: int, sample_every: int | None, sums: np.ndarray,
-            wall_sums: np.ndarray, loss: np.ndarray) -> int:
+            wall_sums: np.ndarray, loss: np.ndarray, heat: np.ndarray | None = None) -> int:
         """``steps`` Strang steps (half-streams merged), sampling after every
         ``sample_every``-th one (None: no samples); returns the number of samples."""
         dt = self.c.dt
         samples = 0
+        heat = np.zeros(2) if heat is None else heat
         if steps <= 0:
             return 0
         self.stream(0.5 * dt, wall_sums)
         for k in range(1, steps + 1):
-            self.collide(loss)
+            self.collide(loss, heat)
             if k == steps or (sample_every and k % sample_every == 0):
                 self.stream(0.5 * dt, wall_sums)
                 if sample_every and k % sample_every == 0:
@@ -395,7 +457,8 @@ class SlabResult:
     |v|^2 v_z) of species i in sampling bin k (:data:`_slab_kernels.COUNT` ...);
     ``samples[b]`` the samples of block b; ``walls[b, w, i, :]`` hits and energy given by
     wall w (0 bottom, 1 top) to species i; ``loss[b, c]`` the kinetic energy lost in
-    collisions of class c = (1,1), (1,2), (2,2); ``block_time`` the duration of a block.
+    collisions of class c = (1,1), (1,2), (2,2); ``thermostat[b, i]`` the kinetic energy the
+    thermostat gave to species i (zeros without one); ``block_time`` the duration of a block.
     """
 
     config: dict
@@ -404,6 +467,7 @@ class SlabResult:
     samples: np.ndarray
     walls: np.ndarray
     loss: np.ndarray
+    thermostat: np.ndarray
     block_time: float
     collisions: int
     candidates: int
@@ -434,6 +498,9 @@ def _load_checkpoint(path: str, config: SlabConfig):
     if fingerprint != config.fingerprint():
         raise ParameterError(f"checkpoint {path} belongs to a different run (configuration "
                              "differs); remove it or run without --resume")
+    if "thermostat" not in arrays and "loss" in arrays and \
+            config.thermostat_temperature is None:  # written before the thermostat existed
+        arrays["thermostat"] = np.zeros((arrays["loss"].shape[0], 2))
     try:
         stage = meta["stage"]
         n = int(config.particles)
@@ -448,7 +515,7 @@ def _load_checkpoint(path: str, config: SlabConfig):
     return (meta, arrays) if ok else None
 
 
-_BLOCK_ARRAYS = ("bins", "samples", "walls", "loss")
+_BLOCK_ARRAYS = ("bins", "samples", "walls", "loss", "thermostat")
 
 
 def check_slab_memory(config: SlabConfig) -> None:
@@ -489,15 +556,17 @@ def run_slab(config: SlabConfig, checkpoint: str | None = None, resume: bool = F
         sums = np.zeros((nb, nsp, SK.NSUM))
         wall_sums = np.zeros((2, nsp, 2))
         loss = np.zeros(3)
+        heat = np.zeros(2)
         if stage < len(chunks):
-            stepper.run(chunks[stage], None, sums, wall_sums, loss)
+            stepper.run(chunks[stage], None, sums, wall_sums, loss, heat)
         else:
             samples = stepper.run(config.block_steps, config.sample_every, sums, wall_sums,
-                                  loss)
+                                  loss, heat)
             blocks["bins"].append(sums)
             blocks["samples"].append(float(samples))
             blocks["walls"].append(wall_sums)
             blocks["loss"].append(loss)
+            blocks["thermostat"].append(heat)
         stage += 1
         if checkpoint:
             _save_checkpoint(checkpoint, config, state, stage, blocks)
@@ -508,6 +577,7 @@ def run_slab(config: SlabConfig, checkpoint: str | None = None, resume: bool = F
         config=config.as_dict(), species_counts=config.species_counts,
         bins=np.array(blocks["bins"]), samples=np.array(blocks["samples"]),
         walls=np.array(blocks["walls"]), loss=np.array(blocks["loss"]),
+        thermostat=np.array(blocks["thermostat"]).reshape(-1, 2),
         block_time=config.block_steps * config.dt, collisions=int(state.counts[0]),
         candidates=int(state.counts[1]), steps=int(state.steps),
         final_kinetic_energy=float(0.5 * np.sum(masses[:, None] * state.V ** 2)))
