@@ -4,8 +4,8 @@ An internal module of :mod:`granmix.dsmc`: the plain Python API around it is
 :mod:`granmix.dsmc.slab`. It shares the homogeneous kernels' random numbers (the counter-
 based SplitMix64 streams), the impact-direction sampler ``_impulse`` and the collision rule
 ``collision_factors`` of :mod:`granmix.dsmc._kernels` (imported from there, not written
-again), and their numba cache fallback (``_kernels._writable_cache_dir`` runs when that
-module is imported, before numba is: this module imports it first).
+again), and their numba cache fallback (:func:`granmix.io.use_writable_numba_cache` runs
+when that module is imported, before numba is: this module imports it first).
 
 Geometry and state
 ------------------

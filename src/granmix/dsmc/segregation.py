@@ -372,14 +372,15 @@ def summarize(result: SlabResult, config: SlabConfig, window=None) -> dict:
     expected = -float(config.gravity) * float(np.mean(rho)) if rho.size else math.nan
     p_mean = float(np.mean(pooled["p_zz"][mask])) if mask.any() else math.nan
     width = float(win[1] - win[0])
+    relative_change = (pz.value - expected) * width / p_mean
     momentum = {"slope": pz.as_dict(), "expected_slope": expected,
-                "relative_change_over_window": (pz.value - expected) * width / p_mean,
+                "relative_change_over_window": relative_change,
                 "relative_change_error": pz.error * width / p_mean,
                 "anisotropy_mean": float(np.mean((pooled["p_zz"] - pooled["p"])[mask]
                                                  / pooled["p"][mask])) if mask.any()
                 else math.nan}
     if pz.error > 0 and abs(pz.value - expected) > 4.0 * pz.error and \
-            abs(momentum["relative_change_over_window"]) > 0.01:
+            abs(relative_change) > 0.01:
         reasons.append("P_zz is not uniform (hydrostatic) along the window: "
                        f"relative change {momentum['relative_change_over_window']:.3g} ± "
                        f"{momentum['relative_change_error']:.2g}")
