@@ -9,7 +9,8 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 @pytest.mark.parametrize("path", ["README.md", "docs/theory.md", "docs/dsmc.md",
-                                  "docs/guide_segregation.md", "docs/guide_convergence.md"])
+                                  "docs/converged.md", "docs/guide_segregation.md",
+                                  "docs/guide_convergence.md"])
 def test_markdown_examples(path):
     result = doctest.testfile(str(ROOT / path), module_relative=False,
                               optionflags=doctest.ELLIPSIS | doctest.NORMALIZE_WHITESPACE)

@@ -61,6 +61,7 @@ def _compare(theory: float, value: float, error: float) -> tuple[str, bool]:
 def dsmc_table(hcs_dirs: list[Path]) -> None:
     rows = []
     worst = (0.0, "")
+    worst_pc = (0.0, "")
     n_ok = n_all = 0
     for f in sorted(SHIPPED_DIR.glob("*.json")):
         rec = json.loads(f.read_text())
@@ -78,9 +79,10 @@ def dsmc_table(hcs_dirs: list[Path]) -> None:
         text, ok = _compare(p.D_star, rec["value"], rec["error"])
         checks = [ok]
         cells += [text, f"{100 * (s2 / rec['value'] - 1):+.2f} %"]
-        excess = (abs(p.D_star - rec["value"]) - CRITERION * abs(rec["value"])) / rec["error"]
-        if excess > worst[0] or not worst[1]:
-            worst = (excess, f"{_label(req)}: D* {text}")
+        sigmas = abs(p.D_star - rec["value"]) / rec["error"]
+        if sigmas > worst[0] or not worst[1]:
+            worst = (sigmas, f"{_label(req)}: D* {text}")
+        worst_pc = max(worst_pc, (abs(p.D_star / rec["value"] - 1), _label(req)))
         for key, theory in (("temperature_ratio", p.gamma[0] / p.gamma[1]), ("a2_1", p.a2[0])):
             m = rec.get(key)
             if m is None:
@@ -105,7 +107,8 @@ def dsmc_table(hcs_dirs: list[Path]) -> None:
     for c in rows:
         print("| " + " | ".join(c) + " |")
     print(f"\n{n_ok} of {n_all} points pass (D* and T1/T2 within the error + 0.3 %, a2 within 3"
-          f" errors). Largest excess over 0.3 % in DSMC errors: {worst[0]:.1f} ({worst[1]}).")
+          f" errors). Worst D* in DSMC errors: {worst[0]:.1f} ({worst[1]}); worst in per cent: "
+          f"{100 * worst_pc[0]:.3f} % ({worst_pc[1]}).")
     for folder in hcs_dirs:
         res = json.loads((folder / "result.json").read_text())
         req = res.get("request", res.get("mixture", {}))
