@@ -5,7 +5,7 @@ From the block sums of :func:`granmix.dsmc.slab.run_slab`:
 * **profiles** per sampling bin (:func:`profiles`): n_1, n_2 (units of the mean density n_0),
   x_1, T_1, T_2 and T (eq. 2.5: T = sum n_i T_i / n, peculiar velocities relative to the
   local mass-averaged velocity u_z), the kinetic P_zz, the scalar p = nT, the heat flux q_z
-  (sum (m_i/2) |V|^2 V_z) and u_z; the values from the pooled sums, the errors the standard
+  (sum (m_i/2) V^2 V_z) and u_z; the values from the pooled sums, the errors the standard
   error over the blocks;
 * **Lambda** (eq. 6.1, -Lambda d ln T/dz = d ln(n_1/n_2)/dz): minus the least-squares slope
   of ln(n_1/n_2) against ln T over the bins of the bulk window (away from the Knudsen layers
@@ -15,8 +15,8 @@ From the block sums of :func:`granmix.dsmc.slab.run_slab`:
 * **diagnostics** (:func:`steady_state`, :func:`knudsen`): the net flux of each species and
   the energy balance (heat given by the walls minus the collisional loss) are zero within
   their block errors, the block values do not drift (trend), the kinetic P_zz is uniform
-  (or hydrostatic, with gravity), the local Knudsen numbers lambda_local |d ln T/dz| and
-  lambda_local |d ln x_1/dz| are small along the window;
+  (or hydrostatic, with gravity), the local Knudsen numbers lambda_local abs(d ln T/dz) and
+  lambda_local abs(d ln x_1/dz) are small along the window;
 * the **theory** at the bulk mole fraction: Lambda in the first and second Sonine
   approximations and the converged order-N value (:func:`granmix.diffusion_coefficients`).
 
@@ -210,8 +210,8 @@ def _local_gradient(z: np.ndarray, y: np.ndarray) -> np.ndarray:
 
 
 def knudsen(prof: dict, config: SlabConfig, window) -> dict:
-    """Local Knudsen numbers along the window: Kn_T = lambda_local |d ln T/dz| and
-    Kn_x = lambda_local |d ln x_1/dz|, lambda_local = lambda n_0/n (lambda of the mean
+    """Local Knudsen numbers along the window: Kn_T = lambda_local abs(d ln T/dz) and
+    Kn_x = lambda_local abs(d ln x_1/dz), lambda_local = lambda n_0/n (lambda of the mean
     density, :mod:`granmix.dsmc.slab`), gradients from quadratic fits over the window."""
     mask = _window_mask(config, window)
     z = bin_centres(config)[mask]

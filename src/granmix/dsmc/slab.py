@@ -12,14 +12,14 @@ Units (docs/segregation_dsmc.md)
 * length: the mean free path at the mean density n_0 = N/(A H),
   lambda = 1/(sqrt(2) beta_d n_0 sigma_12^{d-1}) with beta_d = pi^{(d-1)/2}/Gamma((d+1)/2)
   (d = 3: lambda = 1/(sqrt 2 pi n_0 sigma_12^2); d = 2: lambda = 1/(2 sqrt 2 n_0 sigma_12)),
-  so that a one-component elastic gas at uniform density collides at nu = <|v|>/lambda;
+  so that a one-component elastic gas at uniform density collides at nu = <v>/lambda (v the speed);
 * mass: m_2 = 1 (m_1 = mass_ratio); temperature (k_B = 1): the unit in which the wall
   temperatures are given; time: lambda sqrt(m_2/T_unit); gravity g: T_unit/(m_2 lambda);
 * densities in units of n_0.
 
 Only n_0 sigma_12^{d-1} enters the dilute (Boltzmann) gas, so the pair rate constant of
 class (i, j) in a cell of width dz is k_ij = (sigma_ij/sigma_12)^{d-1} H/(sqrt(2) N dz)
-(per simulated pair, times |g|).
+(per simulated pair, times the relative speed g).
 
 Bulk thermostat (optional, docs/segregation_dsmc.md)
 ----------------------------------------------------
@@ -453,8 +453,8 @@ class _Stepper:
 class SlabResult:
     """Raw block sums of a slab run.
 
-    ``bins[b, k, i, :]``: sums over the samples of block b of (count, v_z, v_z^2, |v|^2,
-    |v|^2 v_z) of species i in sampling bin k (:data:`_slab_kernels.COUNT` ...);
+    ``bins[b, k, i, :]``: sums over the samples of block b of (count, v_z, v_z^2, v^2,
+    v^2 v_z) of species i in sampling bin k (:data:`_slab_kernels.COUNT` ...);
     ``samples[b]`` the samples of block b; ``walls[b, w, i, :]`` hits and energy given by
     wall w (0 bottom, 1 top) to species i; ``loss[b, c]`` the kinetic energy lost in
     collisions of class c = (1,1), (1,2), (2,2); ``thermostat[b, i]`` the kinetic energy the

@@ -31,7 +31,7 @@ __all__ = ["Resolution", "SpeedBasis", "CollisionTables", "collision_tables", "s
 
 
 def sphere_area(dimension: int) -> float:
-    """|S^{n-1}| = 2 pi^{n/2}/Gamma(n/2) of the unit sphere in n = ``dimension`` dimensions
+    """The area 2 pi^{n/2}/Gamma(n/2) of the unit sphere in n = ``dimension`` dimensions
     (2 for n = 1: the two points +-1)."""
     return 2 * pi ** (dimension / 2) / gamma(dimension / 2)
 
@@ -78,7 +78,8 @@ class SpeedBasis:
 
     ``scale`` is the thermal speed of the species used to place the grid (v = scale * c);
     ``c_max`` the cut-off in that unit. Outer quadrature: ``outer`` Gauss points per knot
-    interval, weights including the radial measure v^{d-1} dv (times |S^{d-1}| gives dV).
+    interval, weights including the radial measure v^{d-1} dv (times the area of the unit
+    sphere in d dimensions gives dV).
     """
 
     dimension: int

@@ -363,8 +363,8 @@ def _stable(op, gram, momentum_rates) -> bool:
 
 def cutoff_change(a: ConvergedPoint, b: ConvergedPoint) -> float:
     """Largest relative change between two solutions of one point: D*, gamma_i, zeta* (over
-    nu_0) relative to themselves; D_p*, D'* relative to max(|value|, 10^-2 D*); Lambda to
-    max(|value|, 0.1); a_{2,i} to max(|value|, 10^-2). Coefficients that are NaN in both
+    nu_0) relative to themselves; D_p*, D'* relative to max(abs(value), 10^-2 D*); Lambda to
+    max(abs(value), 0.1); a_{2,i} to max(abs(value), 10^-2). Coefficients that are NaN in both
     (unstable) are skipped."""
     D = abs(b.D_star) if np.isfinite(b.D_star) else 1.0
     pairs = [(a.D_star, b.D_star, D), (a.D_p_star, b.D_p_star, max(abs(b.D_p_star), 1e-2 * D)),
@@ -519,7 +519,7 @@ def _hcs_of(points: list[ConvergedPoint], x1, shape, maxwellian) -> HomogeneousC
 
 def converged_solution(mixture: Mixture, level: int = DEFAULT_LEVEL, *,
                        progress=None) -> DiffusionCoefficients:
-    """D*, D_p*, D'*, Lambda and the HCS of the converged solution, for any Mixture shape.
+    """``D*, D_p*, D'*``, Lambda and the HCS of the converged solution, any Mixture shape.
 
     The method behind ``diffusion_coefficients(mixture, order="converged")`` (use that): the
     result type :class:`~granmix.theory.diffusion.DiffusionCoefficients` with ``order``
