@@ -269,6 +269,19 @@ def collision_factors(mi, mj, alpha):
             (1.0 - alpha * alpha) * mi * mj / (mi + mj))
 
 
+@njit(cache=True)
+def class_factors(masses, cls_i, cls_j, cls_alpha):
+    """:func:`collision_factors` of every collision class: arrays (f_a, f_b, h) by class."""
+    ncls = cls_i.shape[0]
+    FA = np.empty(ncls)
+    FB = np.empty(ncls)
+    HEAT = np.empty(ncls)
+    for c in range(ncls):
+        FA[c], FB[c], HEAT[c] = collision_factors(masses[cls_i[c]], masses[cls_j[c]],
+                                                  cls_alpha[c])
+    return FA, FB, HEAT
+
+
 TIER = ROW - 1  # column holding the tier: -1 (slow) or the slot in the fast list
 
 
@@ -508,13 +521,7 @@ def collide_until(P, d, off, masses, cls_i, cls_j, cls_K, cls_alpha, cls_update_
     # per class: mu_ji (1 + alpha_ij), mu_ij (1 + alpha_ij), and the energy loss factor
     # (1 - alpha_ij^2) m_i m_j / (m_i + m_j): the expressions of the one-at-a-time kernel, so
     # the same numbers
-    ncls = cls_i.shape[0]
-    FA = np.empty(ncls)
-    FB = np.empty(ncls)
-    HEAT = np.empty(ncls)
-    for c in range(ncls):
-        FA[c], FB[c], HEAT[c] = collision_factors(masses[cls_i[c]], masses[cls_j[c]],
-                                                  cls_alpha[c])
+    FA, FB, HEAT = class_factors(masses, cls_i, cls_j, cls_alpha)
     # the batch: cell, a, b, acceptance uniform, time uniform, phase-B verdict
     QK = np.empty(BATCH, dtype=np.int64)
     QA = np.empty(BATCH, dtype=np.int64)

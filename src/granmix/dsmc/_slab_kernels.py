@@ -3,9 +3,10 @@ r"""Compiled kernels of the slab DSMC (thermal-diffusion segregation, paper Sec.
 An internal module of :mod:`granmix.dsmc`: the plain Python API around it is
 :mod:`granmix.dsmc.slab`. It shares the homogeneous kernels' random numbers (the counter-
 based SplitMix64 streams), the impact-direction sampler ``_impulse`` and the collision rule
-``collision_factors`` of :mod:`granmix.dsmc._kernels` (imported from there, not written
-again), and their numba cache fallback (:func:`granmix.io.use_writable_numba_cache` runs
-when that module is imported, before numba is: this module imports it first).
+``collision_factors`` (per class: ``class_factors``) of :mod:`granmix.dsmc._kernels`
+(imported from there, not written again), and their numba cache fallback
+(:func:`granmix.io.use_writable_numba_cache` runs when that module is imported, before numba
+is: this module imports it first).
 
 Geometry and state
 ------------------
@@ -72,7 +73,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from ._kernels import _ONE, _impulse, _uniform, _uniform_pos, collision_factors
+from ._kernels import _ONE, _TWO, _impulse, _uniform, _uniform_pos, class_factors
 
 #: columns of the per-bin, per-species sample sums of :func:`sample_bins`
 COUNT, VZ, VZ2, V2, V2VZ = 0, 1, 2, 3, 4
@@ -83,6 +84,15 @@ HITS, ENERGY = 0, 1
 BOTTOM, TOP = 0, 1
 
 _TWO_PI = 2.0 * np.pi
+
+
+@njit(cache=True, inline="always")
+def _normal_pair(key, n):
+    """Two independent standard normal numbers from draws n and n + 1 of stream ``key``
+    (Box-Muller); the caller advances n by 2."""
+    r = np.sqrt(-2.0 * np.log(_uniform_pos(key, n)))
+    phi = _TWO_PI * _uniform(key, n + _ONE)
+    return r * np.cos(phi), r * np.sin(phi)
 
 
 @njit(cache=True, inline="always")
@@ -156,14 +166,12 @@ def stream(Z, V, d, off, masses, dt, height, gravity, diffuse, wall_temperatures
                     e_out = vz * vz
                     k = 1
                     while k < d:
-                        r = np.sqrt(-2.0 * np.log(_uniform_pos(key, n)))
-                        n += _ONE
-                        phi = _TWO_PI * _uniform(key, n)
-                        n += _ONE
-                        V[a, k] = s * r * np.cos(phi)
+                        g1, g2 = _normal_pair(key, n)
+                        n += _TWO
+                        V[a, k] = s * g1
                         e_out += V[a, k] * V[a, k]
                         if k + 1 < d:
-                            V[a, k + 1] = s * r * np.sin(phi)
+                            V[a, k + 1] = s * g2
                             e_out += V[a, k + 1] * V[a, k + 1]
                         k += 2
                 else:
@@ -226,12 +234,7 @@ def collide_cells(V, d, masses, start, order, cls_i, cls_j, cls_k, cls_alpha, dt
     collisions of class c; ``rng_state`` entries 0, 1, 3, 4 advance (in place).
     """
     ncls = cls_i.shape[0]
-    FA = np.empty(ncls)
-    FB = np.empty(ncls)
-    HEAT = np.empty(ncls)
-    for c in range(ncls):
-        FA[c], FB[c], HEAT[c] = collision_factors(masses[cls_i[c]], masses[cls_j[c]],
-                                                  cls_alpha[c])
+    FA, FB, HEAT = class_factors(masses, cls_i, cls_j, cls_alpha)
     key1 = rng_state[0]
     key2 = rng_state[1]
     n1 = rng_state[3]
@@ -358,15 +361,13 @@ def thermostat_kicks(V, d, off, masses, kick_variance, rng_state, energy):
         for a in range(off[i], off[i + 1]):
             k = 0
             while k < d:
-                r = np.sqrt(-2.0 * np.log(_uniform_pos(key, n)))
-                n += _ONE
-                phi = _TWO_PI * _uniform(key, n)
-                n += _ONE
-                dv = s * r * np.cos(phi)
+                g1, g2 = _normal_pair(key, n)
+                n += _TWO
+                dv = s * g1
                 e += dv * (2.0 * V[a, k] + dv)
                 V[a, k] += dv
                 if k + 1 < d:
-                    dv = s * r * np.sin(phi)
+                    dv = s * g2
                     e += dv * (2.0 * V[a, k + 1] + dv)
                     V[a, k + 1] += dv
                 k += 2
