@@ -53,11 +53,17 @@ class Resolution:
 
     @classmethod
     def level(cls, level: int) -> Resolution:
-        """Level 0: 24 intervals; each level doubles every count (level 1 is the default)."""
+        """Level 0 (the default of the converged solution): knots at 1/3 of the thermal speed,
+        8 x 9 x 9 angular nodes (pair, impact, azimuth); each level doubles every count.
+
+        The angular counts were chosen by measurement: with 6 x 6 impact x azimuth nodes the
+        level 0 -> 1 change of D_p* reached 1.4e-4 (x_1 = 0.1, mu = omega = 0.5, alpha =
+        0.9/0.7/0.8); with 9 x 9 it is 6e-7, and doubling the knots alone changes nothing
+        measurable."""
         if isinstance(level, bool) or not isinstance(level, (int, np.integer)) or level < 0:
             raise ValueError(f"resolution level must be an integer >= 0, got {level!r}")
         f = 2 ** int(level)
-        return cls(intervals=24 * f, outer=4, pair=8 * f, impact=6 * f, azimuth=6 * f)
+        return cls(intervals=24 * f, outer=4, pair=8 * f, impact=9 * f, azimuth=9 * f)
 
 
 def _merge_first_two(a: np.ndarray, axis: int) -> np.ndarray:
