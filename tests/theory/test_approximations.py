@@ -2,8 +2,8 @@
 
 ``APPROXIMATIONS`` lists what :func:`granmix.diffusion_coefficients` offers: Sonine orders
 1-4 around the Maxwellian reference (1, 2: the closed forms; 3, 4: the order-N Galerkin
-solution) and around the HCS with fourth cumulants. A new approximation (a higher order, a
-converged solver) is added here and inherits every test: finite or flagged outputs, the
+solution) and around the HCS with fourth cumulants, and the converged solution. A new
+approximation is added here and inherits every test: finite or flagged outputs, the
 1 <-> 2 exchange symmetry (D* even, D_p*, D'*, Lambda odd), grid evaluation equal to point
 evaluation, and broadcasting of the mixture's parameter arrays.
 """
@@ -18,23 +18,27 @@ from hypothesis import strategies as st
 from granmix import Mixture, diffusion_coefficients
 from granmix.theory.sonine import (
     FLAG_NEGATIVE_D,
+    FLAG_NOT_CONVERGED,
     FLAG_SINGULAR,
     FLAG_UNSTABLE,
     FLAG_UNSTABLE_DIFFUSION,
 )
 
 #: (order, reference, hypothesis examples): the examples reflect the cost of one evaluation
-#: (closed forms: vectorized, ~1 ms; order N: ~5-15 ms; cumulant reference: ~0.1-0.2 s)
+#: (closed forms: vectorized, ~1 ms; order N: ~5-15 ms; cumulant reference: ~0.1-0.2 s;
+#: the converged solution: ~1-20 s)
 APPROXIMATIONS = [(1, "maxwellian", 120), (2, "maxwellian", 120), (3, "maxwellian", 25),
                   (4, "maxwellian", 25), (1, "hcs_cumulants", 8), (2, "hcs_cumulants", 8),
-                  (3, "hcs_cumulants", 8), (4, "hcs_cumulants", 8)]
+                  (3, "hcs_cumulants", 8), (4, "hcs_cumulants", 8),
+                  ("converged", "converged", 1)]
 IDS = [f"N{n}-{ref}" for n, ref, _ in APPROXIMATIONS]
 
 alpha = st.floats(0.1, 1.0)
 params = st.tuples(st.sampled_from([2, 3]),
                    st.one_of(st.just(0.0), st.just(1.0), st.floats(0.0, 1.0)),
                    st.floats(-2.0, 2.0), st.floats(-0.7, 0.7), alpha, alpha, alpha)
-ANY_FLAG = FLAG_UNSTABLE | FLAG_UNSTABLE_DIFFUSION | FLAG_NEGATIVE_D | FLAG_SINGULAR
+ANY_FLAG = (FLAG_UNSTABLE | FLAG_UNSTABLE_DIFFUSION | FLAG_NEGATIVE_D | FLAG_SINGULAR
+            | FLAG_NOT_CONVERGED)
 FIELDS = ("D_star", "D_p_star", "D_prime_star", "thermal_diffusion_factor")
 
 
@@ -46,6 +50,8 @@ def _mixture(p):
 def _evaluate(m, order, reference):
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)
+        if order == "converged":  # its own HCS is its reference
+            return diffusion_coefficients(m, order)
         return diffusion_coefficients(m, order, reference=reference)
 
 
@@ -79,7 +85,7 @@ def test_finite_or_flagged_and_exchange_symmetric(order, reference, examples):
 
 @pytest.mark.parametrize("order, reference, examples", APPROXIMATIONS, ids=IDS)
 def test_grid_equals_points_and_broadcasts(order, reference, examples):
-    @_settings(max(4, examples // 4))
+    @_settings(1 if examples < 4 else max(4, examples // 4))
     @given(params)
     def check(p):
         d, x, lm, ls, a11, a22, a12 = p
@@ -102,8 +108,8 @@ def test_grid_equals_points_and_broadcasts(order, reference, examples):
     check()
 
 
-def test_the_list_covers_every_order_up_to_four_with_both_references():
+def test_the_list_covers_every_order_up_to_four_with_both_references_and_converged():
     from granmix.theory.sonine_n import REFERENCES
 
     assert {(n, ref) for n, ref, _ in APPROXIMATIONS} == {
-        (n, ref) for n in (1, 2, 3, 4) for ref in REFERENCES}
+        (n, ref) for n in (1, 2, 3, 4) for ref in REFERENCES} | {("converged", "converged")}
