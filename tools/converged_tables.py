@@ -12,10 +12,10 @@ criterion of issue 13 (|theory - DSMC| <= error + 0.3 %). ``--hcs DIR``: result.
 `granmix dsmc hcs` runs of full mixtures, compared in T1/T2 and a_2,i.
 
 ``convergence``: the converged solution at two resolution levels on points across the paper's
-parameter range (the figures' mixtures), with the largest relative change of D*, D_p*, D'*,
-Lambda, T1/T2, zeta* and a_2,i (D_p*, D'* relative to max(|value|, 10^-2 D*), Lambda to
-max(|value|, 0.1), a_2 to max(|value|, 10^-2): the measures of
-granmix.theory.converged.cutoff_change).
+parameter range (the figures' mixtures), with the largest relative change of the transport
+coefficients D*, D_p*, D'*, Lambda (D_p*, D'* relative to max(abs(value), 10^-2 D*), Lambda to
+max(abs(value), 0.1), as in granmix.theory.converged.cutoff_change), of T1/T2 and zeta*, and
+the largest absolute change of a_2,i.
 """
 
 from __future__ import annotations
@@ -30,7 +30,7 @@ import numpy as np
 
 from granmix import Mixture, diffusion_coefficients
 from granmix.figures.dsmc_points import SHIPPED_DIR
-from granmix.theory.converged import DEFAULT_LEVEL, cutoff_change, solve_point
+from granmix.theory.converged import DEFAULT_LEVEL, solve_point
 
 CRITERION = 3e-3  # issue 13: within the statistical error plus 0.3 %
 
@@ -134,24 +134,49 @@ def _points() -> list[tuple[str, Mixture]]:
     ]
 
 
+def _changes(a, b) -> tuple[float, float, float]:
+    """(largest relative change of D*, D_p*, D'*, Lambda; of T1/T2 and zeta*; largest
+    absolute change of a_2,i) between two solutions; D_p*, D'* relative to
+    max(abs(value), 10^-2 D*), Lambda to max(abs(value), 0.1) as in cutoff_change."""
+    D = abs(b.D_star) if np.isfinite(b.D_star) else 1.0
+    transport = [(a.D_star, b.D_star, D), (a.D_p_star, b.D_p_star, max(abs(b.D_p_star), 1e-2 * D)),
+                 (a.D_prime_star, b.D_prime_star, max(abs(b.D_prime_star), 1e-2 * D)),
+                 (a.thermal_diffusion_factor, b.thermal_diffusion_factor,
+                  max(abs(b.thermal_diffusion_factor), 0.1))]
+    hcs = [(a.gamma[0] / a.gamma[1], b.gamma[0] / b.gamma[1], b.gamma[0] / b.gamma[1]),
+           (a.zeta / a.nu0, b.zeta / b.nu0, max(abs(b.zeta / b.nu0), 1e-2))]
+
+    def worst(pairs):
+        out = 0.0
+        for u, w, scale in pairs:
+            if not (np.isnan(u) and np.isnan(w)):
+                out = max(out, abs(u - w) / scale)
+        return out
+
+    a2 = max(abs(a.a2[0] - b.a2[0]), abs(a.a2[1] - b.a2[1]))
+    return worst(transport), worst(hcs), a2
+
+
 def convergence_table(levels: tuple[int, int]) -> None:
-    print(f"| point | D* | D_p* | D'* | Λ | T1/T2 | a2,1 | a2,2 | largest change, level "
-          f"{levels[0]} → {levels[1]} | s (level {levels[0]}, {levels[1]}) |")
-    print("|---|---|---|---|---|---|---|---|---|---|")
-    worst = 0.0
+    print(f"| point | D* | D_p* | D'* | Λ | T1/T2 | a2,1 | a2,2 | D*, D_p*, D'*, Λ | T1/T2, ζ* | "
+          f"a2 (absolute) | s (level {levels[0]}, {levels[1]}) |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+    worst = [0.0, 0.0, 0.0]
     for label, mix in _points():
         t0 = time.perf_counter()
         a = solve_point(mix, levels[0])
         t1 = time.perf_counter()
         b = solve_point(mix, levels[1])
         t2 = time.perf_counter()
-        change = cutoff_change(a, b)
-        worst = max(worst, change)
+        ch = _changes(a, b)
+        worst = [max(w, c) for w, c in zip(worst, ch)]
         print(f"| {label} | {b.D_star:.7g} | {b.D_p_star:.6g} | {b.D_prime_star:.6g} | "
               f"{b.thermal_diffusion_factor:.6g} | {b.gamma[0] / b.gamma[1]:.7g} | "
-              f"{b.a2[0]:.5f} | {b.a2[1]:.5f} | {change:.1e} | {t1 - t0:.1f}, {t2 - t1:.1f} |",
-              flush=True)
-    print(f"\nLargest change over the table: {worst:.1e}.")
+              f"{b.a2[0]:.5f} | {b.a2[1]:.5f} | {ch[0]:.1e} | {ch[1]:.1e} | {ch[2]:.1e} | "
+              f"{t1 - t0:.1f}, {t2 - t1:.1f} |", flush=True)
+    print(f"\nLargest change from level {levels[0]} to {levels[1]} over the table: "
+          f"{worst[0]:.1e} (relative) in D*, D_p*, D'*, Λ; {worst[1]:.1e} (relative) in T1/T2 "
+          f"and ζ*; {worst[2]:.1e} (absolute) in a2.")
 
 
 def main() -> None:

@@ -1,7 +1,8 @@
 """One visual language for every figure (matplotlib, Agg backend).
 
 * Sonine approximations by line style: first Sonine dashed, modified first Sonine dotted,
-  second Sonine solid (as in the paper's captions); DSMC: open symbols with error bars.
+  second Sonine solid (as in the paper's captions), the converged solution heavy dash-dot;
+  DSMC: open symbols with error bars.
 * One colour per value of the varied parameter (mass ratio, size ratio, mole fraction, ...),
   the same colour for every approximation of that value.
 * Sized for a journal column (3.4 x 2.6 in; two panels 7 x 2.6 in), fonts readable when
@@ -29,6 +30,8 @@ APPROXIMATIONS: dict[str, dict[str, Any]] = {
     "first": {"label": "first Sonine", "linestyle": (0, (5, 2.5)), "linewidth": 1.3},
     "modified": {"label": "modified first Sonine", "linestyle": (0, (1, 1.6)), "linewidth": 1.6},
     "second": {"label": "second Sonine", "linestyle": "-", "linewidth": 1.4},
+    # the converged solution (docs/converged.md): dash-dot, heavier
+    "converged": {"label": "converged", "linestyle": (0, (6, 1.5, 1.2, 1.5)), "linewidth": 1.9},
 }
 
 #: colour cycle for the varied parameter (colour-blind friendly, Okabe-Ito)

@@ -15,6 +15,10 @@ tracer's own (2x2) equations are unstable, not where the pressure/thermal-diffus
 Fig. 2: omega = 1/2, mu = 1/4, alpha_22 = 0.5, versus alpha_12; D(1) = D at alpha_12 = 1
 (alpha_22 = 0.5). Fig. 3: omega = 1/2, alpha_22 = alpha_12 = 0.5, versus mu; D(1) = the fully
 elastic value at the same mu.
+
+Both figures also carry the converged solution (``order="converged"``, docs/converged.md),
+divided by its own value at the reference point, on fewer abscissae (a converged point takes
+seconds): it is what the DSMC measures, where the Sonine curves miss it by up to 28 %.
 """
 
 from __future__ import annotations
@@ -49,6 +53,25 @@ def tracer_diffusion(mixture: Mixture, order: int) -> np.ndarray:
         return diffusion_coefficients(mixture, order).D_star
 
 
+def tracer_diffusion_converged(mixture: Mixture) -> np.ndarray:
+    """Tracer D* (x_1 = 0) of the converged solution (docs/converged.md); NaN where flagged."""
+    if np.any(np.asarray(mixture.mole_fraction) != 0):
+        raise ValueError("tracer_diffusion_converged needs mole_fraction = 0 (the tracer limit)")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        return diffusion_coefficients(mixture, "converged").D_star
+
+
+def _converged_fig2_alphas(quick):
+    return np.array([0.5, 0.75]) if quick else np.linspace(0.5, 1.0, 11)
+
+
+def _converged_fig3_mass(quick):
+    if quick:
+        return np.array([0.5, 2.0])
+    return np.unique(np.concatenate([np.geomspace(0.2, 6.0, 9), _dsmc_fig3_mass(False)]))
+
+
 def _dsmc_fig2_alphas(quick):
     return np.array([0.5, 0.75]) if quick else np.round(np.arange(0.5, 1.0, 0.1), 2)
 
@@ -75,6 +98,16 @@ def compute(quick: bool, dsmc_cache: Path | None = None) -> dict:
         D = tracer_diffusion(mix, order)
         put_curve(data, f"fig3, {approx} Sonine", mass_ratio=mu,
                   D_ratio=D / tracer_diffusion(el, order), D_star=D)
+    # the converged solution, on fewer abscissae
+    a12c = _converged_fig2_alphas(quick)
+    D = tracer_diffusion_converged(Mixture(3, 0.0, FIG2_MASS_RATIO, DIAMETER_RATIO, 1.0,
+                                           FIG2_ALPHA_22, a12c))
+    put_curve(data, "fig2, converged", alpha_12=a12c,
+              D_ratio=D / tracer_diffusion_converged(ref), D_star=D)
+    muc = _converged_fig3_mass(quick)
+    D = tracer_diffusion_converged(Mixture.create(3, 0.0, muc, DIAMETER_RATIO, alpha=FIG3_ALPHA))
+    D_el = tracer_diffusion_converged(Mixture.create(3, 0.0, muc, DIAMETER_RATIO, alpha=1.0))
+    put_curve(data, "fig3, converged", mass_ratio=muc, D_ratio=D / D_el, D_star=D)
     # DSMC (tracer scheme)
     scale = scale_for(quick)
     reqs = [DSMCRequest("tracer", 3, FIG2_MASS_RATIO, DIAMETER_RATIO, 1.0, FIG2_ALPHA_22,
@@ -104,6 +137,8 @@ def _plot(data, ax, fig_key, xkey, xlabel, ylabel):
     for approx in ("first", "second"):
         cur = curve(data, f"{fig_key}, {approx} Sonine")
         style.sonine_line(a, cur[xkey], cur["D_ratio"], approx, c)
+    cur = curve(data, f"{fig_key}, converged")
+    style.sonine_line(a, cur[xkey], cur["D_ratio"], "converged", "0.35")
     has = f"{fig_key}, DSMC:{xkey}" in data
     if has:
         cur = curve(data, f"{fig_key}, DSMC")
@@ -118,7 +153,7 @@ def plot_fig2(data: dict, ax=None):
                         r"$D(\alpha_{12})/D(1)$")
     a.set_xlim(0.48, 1.01)
     a.set_title(r"tracer, $d=3$: $\sigma_1/\sigma_2=1/2$, $m_1/m_2=1/4$, $\alpha_{22}=0.5$")
-    style.approximation_legend(a, dsmc=has, loc="lower right")
+    style.approximation_legend(a, ("first", "second", "converged"), dsmc=has, loc="lower right")
     return fig
 
 
@@ -127,7 +162,7 @@ def plot_fig3(data: dict, ax=None):
     a.set_yscale("log")
     a.set_xlim(0, 6)
     a.set_title(r"tracer, $d=3$: $\sigma_1/\sigma_2=1/2$, $\alpha_{22}=\alpha_{12}=0.5$")
-    style.approximation_legend(a, dsmc=has, loc="lower right")
+    style.approximation_legend(a, ("first", "second", "converged"), dsmc=has, loc="lower right")
     return fig
 
 
@@ -149,10 +184,20 @@ def headline_fig2(data):
 
 def headline_fig3(data):
     rd = relative_difference_at(data, 5.0)
-    return [("Fig. 3: mu=5, (D[1]/D[1](1) - D[2]/D[2](1))/(D[2]/D[2](1))", f"{100 * rd:+.1f}%",
+    rows = [("Fig. 3: mu=5, (D[1]/D[1](1) - D[2]/D[2](1))/(D[2]/D[2](1))", f"{100 * rd:+.1f}%",
              "differ by 26%"),
             ("Fig. 3: same, relative to the first Sonine", f"{100 * (1 - 1 / (1 + rd)):+.1f}%",
              "differ by 26%")]
+    conv = curve(data, "fig3, converged")
+    at5 = np.isclose(conv["mass_ratio"], 5.0)
+    if np.any(at5):
+        second = Mixture.create(3, 0.0, 5.0, DIAMETER_RATIO, alpha=FIG3_ALPHA)
+        el = Mixture.create(3, 0.0, 5.0, DIAMETER_RATIO, alpha=1.0)
+        r2 = float(tracer_diffusion(second, 2) / tracer_diffusion(el, 2))
+        rows.append(("Fig. 3: mu=5, D/D(1): converged | second Sonine",
+                     f"{float(conv['D_ratio'][at5][0]):.1f} | {r2:.1f}",
+                     "(not in the paper; DSMC: see the figure)"))
+    return rows
 
 
 FIGURES = [
@@ -162,7 +207,8 @@ FIGURES = [
                  "and a quarter of the mass of the gas particles, in a gas with alpha_22 = 0.5, "
                  "versus the tracer-gas restitution coefficient alpha_12, divided by its value "
                  "at alpha_12 = 1 in the same approximation. Dashed first Sonine, solid second "
-                 "Sonine (eq. 3.32); symbols granmix DSMC (tracer scheme) when installed."),
+                 "Sonine (eq. 3.32), heavy dash-dot the converged solution (docs/converged.md); "
+                 "symbols granmix DSMC (tracer scheme) when installed."),
         group="tracer", plot=plot_fig2, headline=headline_fig2, uses_dsmc=True),
     FigureSpec(
         name="fig03_tracer_mass_ratio", number=3, title="Tracer diffusion versus mass ratio",
@@ -170,6 +216,8 @@ FIGURES = [
                  "elastic value at the same mass ratio, versus mu = m_1/m_2, for a tracer half "
                  "the size of the gas particles (logarithmic vertical axis). Heavy tracers are "
                  "much hotter than the gas (T_1/T_2 = 20 at mu = 5) and diffuse much faster; "
-                 "the second Sonine solution grows faster than the first beyond mu ~ 4."),
+                 "the second Sonine solution grows faster than the first beyond mu ~ 4. Heavy "
+                 "dash-dot: the converged solution (docs/converged.md), which the DSMC "
+                 "follows where both Sonine curves fall below it."),
         group="tracer", plot=plot_fig3, headline=headline_fig3, uses_dsmc=True),
 ]
