@@ -322,7 +322,7 @@ class _Operators:
         for i in (0, 1):
             j = 1 - i
             r = sl(0, i)
-            Ma[r, sl(0, i)] += blocks_a[i, i] + self._cooling(i, d / 2, zeta)
+            Ma[r, sl(0, i)] += blocks_a[i, i] + self._cooling(i, d / 2 + _E["A"], zeta)
             Ma[r, sl(0, j)] += blocks_a[i, j]
             ya[r] = project(i, -(sign[i] * phi_n[i] + x[i] * dxphi_n[i]))  # source (3.11)
             Ma[n, sl(0, i)] = m[i] * one[i]["energy"]
@@ -398,13 +398,13 @@ def solve_point(mixture: Mixture, level: int = DEFAULT_LEVEL) -> ConvergedPoint:
     gamma_m = geom.temperature
     zeta_m = float(h_m.zeta_star) * nu
     cutoffs = _first_cutoffs(geom, gamma_m, zeta_m)
-    p = _solve_on_grid(mixture, geom, nu, gamma_m, zeta_m, cutoffs, level)
+    p = _solve_on_grid(geom, nu, gamma_m, zeta_m, cutoffs, level)
     while True:
         if max(cutoffs) >= MAX_CUTOFF:
             p.flags |= FLAG_NOT_CONVERGED
             break
         cutoffs = [min(MAX_CUTOFF, c * _GROWTH) for c in cutoffs]
-        wider = _solve_on_grid(mixture, geom, nu, gamma_m, zeta_m, cutoffs, level)
+        wider = _solve_on_grid(geom, nu, gamma_m, zeta_m, cutoffs, level)
         change = cutoff_change(p, wider)
         p = wider
         p.cutoff_change = change
@@ -415,7 +415,7 @@ def solve_point(mixture: Mixture, level: int = DEFAULT_LEVEL) -> ConvergedPoint:
     return p
 
 
-def _solve_on_grid(mixture, geom, nu, gamma_m, zeta_m, cutoffs, level) -> ConvergedPoint:
+def _solve_on_grid(geom, nu, gamma_m, zeta_m, cutoffs, level) -> ConvergedPoint:
     d = geom.dimension
     x, m = geom.x, geom.mass
     bases = _bases(geom, gamma_m, cutoffs, level)
