@@ -201,11 +201,7 @@ def _make_command(command: str):
             ctx.exit(130)
         _print_table(summary)
         click.echo(f"wrote {out_dir / 'result.json'} and {out_dir / 'series.npz'}")
-        if summary["status"] != "converged":
-            click.echo("NOT CONVERGED — these numbers are not a result:", err=True)
-            for reason in summary["reasons"]:
-                click.echo(f"  - {reason}", err=True)
-            ctx.exit(EXIT_NOT_CONVERGED)
+        _exit_unless(ctx, summary, "converged", "NOT CONVERGED — these numbers are not a result:")
 
     cmd.__doc__ = {
         "hcs": "Homogeneous cooling state of a mixture: T1/T2, a2 of each species, zeta*.",
@@ -380,8 +376,13 @@ def segregation(ctx, wall_temperatures, height, gravity, walls, thermostat_tempe
             ctx.exit(130)
     _print_segregation(summary)
     click.echo(f"wrote {out_dir / 'result.json'} and {out_dir / 'profiles.csv'}")
-    if summary["status"] != "steady":
-        click.echo("NOT A RESULT — Lambda above is not a measurement:", err=True)
+    _exit_unless(ctx, summary, "steady", "NOT A RESULT — Lambda above is not a measurement:")
+
+
+def _exit_unless(ctx, summary: dict, status: str, headline: str) -> None:
+    """A run whose own diagnostics reject it: the headline and its reasons on stderr, exit 3."""
+    if summary["status"] != status:
+        click.echo(headline, err=True)
         for reason in summary["reasons"]:
             click.echo(f"  - {reason}", err=True)
         ctx.exit(EXIT_NOT_CONVERGED)
