@@ -234,3 +234,11 @@ def test_a_read_only_install_without_a_writable_home_still_runs(tmp_path):
             p.chmod(0o755 if p.is_dir() else 0o644)
     assert done.returncode == 0, done.stderr[-600:]
     assert "Traceback" not in done.stderr and done.stdout.startswith("dimension,")
+
+
+def test_reproduce_only_with_no_figure_is_refused(capsys):
+    """``--only ""`` names no figure: an error, not every figure (minutes of work)."""
+    from granmix.cli import main
+
+    assert main(["reproduce", "--only", ""]) == 2
+    assert "--only needs a figure number or name" in capsys.readouterr().err

@@ -35,6 +35,9 @@ def reproduce(quick: bool, out_dir: str, only: tuple[str, ...], recompute_dsmc: 
     names = []
     for item in only:
         names += [s for s in item.replace(",", " ").split() if s]
+    if only and not names:  # --only "" would otherwise mean every figure, minutes of work
+        raise click.UsageError("--only needs a figure number or name, e.g. --only 3 or "
+                               "--only fig03_tracer_mass_ratio (leave it out for every figure)")
     for n in names:
         try:
             figure_by_name(n)
