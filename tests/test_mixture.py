@@ -77,3 +77,14 @@ def test_incompatible_shapes():
 
 def test_parameter_error_is_value_error():
     assert issubclass(ParameterError, ValueError)
+
+
+def test_hemisphere_factor_is_the_impact_integral():
+    """beta_d = pi^{(d-1)/2}/Gamma((d+1)/2): pi in d = 3, 2 in d = 2, and equal to the
+    hemisphere integral of sigma.g-hat done numerically in d = 3 (2 pi int_0^1 s ds)."""
+    from granmix.mixture import hemisphere_factor
+
+    assert hemisphere_factor(3) == pytest.approx(np.pi, rel=1e-15)
+    assert hemisphere_factor(2) == pytest.approx(2.0, rel=1e-15)
+    s, w = np.polynomial.legendre.leggauss(4)
+    assert 2 * np.pi * np.sum(0.5 * w * 0.5 * (s + 1)) == pytest.approx(hemisphere_factor(3))

@@ -24,7 +24,7 @@ from numpy.typing import ArrayLike
 
 __all__ = ["Mixture", "ParameterError", "check_range", "check_dimension", "range_text",
            "format_value",
-           "collision_frequency_nu_0", "partial_temperatures"]
+           "collision_frequency_nu_0", "partial_temperatures", "hemisphere_factor"]
 
 
 class ParameterError(ValueError):
@@ -285,6 +285,15 @@ def _freeze(arr: np.ndarray) -> np.ndarray:
     arr = np.array(arr, copy=True)
     arr.setflags(write=False)
     return arr
+
+
+def hemisphere_factor(dimension: int) -> float:
+    """beta_d = int d sigma Theta(sigma.g)(sigma.g)/|g| = pi^{(d-1)/2}/Gamma((d+1)/2): the
+    impact-direction integral of the hard-sphere collision rate (pi for d = 3, 2 for d = 2)."""
+    from math import lgamma, log, pi
+
+    d = int(dimension)
+    return float(np.exp(0.5 * (d - 1) * log(pi) - lgamma((d + 1) / 2)))
 
 
 def collision_frequency_nu_0(dimension: ArrayLike, number_density: Any, temperature: Any,

@@ -5,7 +5,8 @@ from math import gamma
 import numpy as np
 import pytest
 
-from granmix.quadrature.speed_grid import Resolution, SpeedBasis, collision_tables, sphere_area
+from granmix.quadrature.engine import sphere_area
+from granmix.quadrature.speed_grid import Resolution, SpeedBasis, collision_tables
 
 
 def _maxwellian(d, m, T=1.0):

@@ -59,7 +59,7 @@ import numpy as np
 from scipy.special import gammaln
 
 from ..io import atomic_write_npz
-from ..mixture import Mixture, ParameterError, collision_frequency_nu_0
+from ..mixture import Mixture, ParameterError, collision_frequency_nu_0, hemisphere_factor
 from . import _kernels as K
 
 __all__ = ["RunConfig", "ReplicaResult", "run_replica", "nominal_collision_frequency",
@@ -188,11 +188,6 @@ def _sigmas(m: Mixture) -> np.ndarray:
     return np.array([[s1, 1.0], [1.0, s2]])
 
 
-def _beta(d: int) -> float:
-    """beta_d = int d sigma Theta(sigma.g)(sigma.g)/|g| = pi^{(d-1)/2}/Gamma((d+1)/2)."""
-    return math.exp(0.5 * (d - 1) * math.log(math.pi) - gammaln((d + 1) / 2))
-
-
 def nominal_collision_frequency(mixture: Mixture, scheme: str = "mixture") -> np.ndarray:
     r"""Collision frequency per particle of each species, reduced by nu_0, for Maxwellians at
     T_1 = T_2.
@@ -215,7 +210,7 @@ def nominal_collision_frequency(mixture: Mixture, scheme: str = "mixture") -> np
     for i in range(2):
         for j in range(2):
             g = math.sqrt(2.0 * (1.0 / masses[i] + 1.0 / masses[j])) * ratio
-            out[i] += x[j] * sig[i, j] ** (d - 1) * _beta(d) * g
+            out[i] += x[j] * sig[i, j] ** (d - 1) * hemisphere_factor(d) * g
     return out / nu0
 
 
@@ -322,7 +317,7 @@ def build_system(config: RunConfig, rng: np.random.Generator) -> _System:
     sig = _sigmas(m)
     alpha = np.array([[float(m.alpha_11), float(m.alpha_12)],
                       [float(m.alpha_12), float(m.alpha_22)]])
-    beta = _beta(d)
+    beta = hemisphere_factor(d)
     classes = []  # (i, j, K_c, alpha, update_b, heat)
     if config.scheme == "mixture":
         k_pair = 1.0 / N  # n/N with n = 1

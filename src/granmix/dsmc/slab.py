@@ -55,10 +55,10 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from ..io import atomic_write_npz
-from ..mixture import Mixture, ParameterError
+from ..mixture import Mixture, ParameterError, hemisphere_factor
 from ..resources import check_memory
 from . import _slab_kernels as SK
-from .run import _beta, _sigmas, replica_generator
+from .run import _sigmas, replica_generator
 
 __all__ = ["SlabConfig", "SlabResult", "run_slab", "WALLS", "SLAB_KERNEL_VERSION",
            "mean_free_path_factor", "slab_bytes_per_particle", "diffusion_time_estimate"]
@@ -71,7 +71,7 @@ WALLS = ("diffuse", "specular")
 def mean_free_path_factor(dimension: int) -> float:
     """sqrt(2) beta_d: lambda = 1/(sqrt(2) beta_d n sigma_12^{d-1}) (pi sqrt 2 in d = 3, 2 sqrt 2
     in d = 2)."""
-    return math.sqrt(2.0) * _beta(int(dimension))
+    return math.sqrt(2.0) * hemisphere_factor(int(dimension))
 
 
 def slab_bytes_per_particle(dimension: int) -> float:

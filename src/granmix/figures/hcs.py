@@ -17,6 +17,7 @@ import numpy as np
 
 from ..io import atomic_write_text
 from ..mixture import Mixture
+from ..quadrature.laguerre import sonine_s2
 from .base import image_format, save_figure
 from .style import COLORS, new_figure
 
@@ -33,8 +34,7 @@ def hcs_table(mixture: Mixture, c_max: float = 6.0, points: int = 241, level: in
 
     data = hcs_distributions(mixture, c_max, points, level)
     d = int(mixture.dimension)
-    c2 = np.asarray(data["c"]) ** 2
-    s2 = c2 * c2 / 2 - (d + 2) * c2 / 2 + d * (d + 2) / 8
+    s2 = sonine_s2(np.asarray(data["c"]) ** 2, d)
     for i in (1, 2):
         data[f"sonine_{i}"] = np.asarray(data["maxwellian"]) * (1 + float(data[f"a2_{i}"]) * s2)
     return data

@@ -20,20 +20,15 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import cached_property
-from math import gamma, pi
+from math import pi
 
 import numpy as np
 from scipy.interpolate import BSpline
 
 from . import _speed_kernels
+from .engine import sphere_area
 
-__all__ = ["Resolution", "SpeedBasis", "CollisionTables", "collision_tables", "sphere_area"]
-
-
-def sphere_area(dimension: int) -> float:
-    """The area 2 pi^{n/2}/Gamma(n/2) of the unit sphere in n = ``dimension`` dimensions
-    (2 for n = 1: the two points +-1)."""
-    return 2 * pi ** (dimension / 2) / gamma(dimension / 2)
+__all__ = ["Resolution", "SpeedBasis", "CollisionTables", "collision_tables"]
 
 
 @dataclass(frozen=True)

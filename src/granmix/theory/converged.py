@@ -46,13 +46,13 @@ import os
 import warnings
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
-from math import gamma as gamma_function
 
 import numpy as np
 
-from ..mixture import Mixture
+from ..mixture import Mixture, hemisphere_factor
 from ..quadrature.brackets import nu_0, pair_geometry
-from ..quadrature.speed_grid import Resolution, SpeedBasis, collision_tables, sphere_area
+from ..quadrature.engine import sphere_area
+from ..quadrature.speed_grid import Resolution, SpeedBasis, collision_tables
 from ..resources import check_memory
 from .diffusion import DiffusionCoefficients
 from .hcs import HomogeneousCoolingState, homogeneous_cooling_state
@@ -129,7 +129,7 @@ def _first_cutoffs(geom, gamma_m, zeta_m) -> list[float]:
     exp(-lambda_i v), lambda_i = 2 beta_d sum_j x_j sigma_ij^{d-1}/zeta (the balance of the
     drift (zeta/2) v d_v and the loss rate beta_d sum_j n_j sigma_ij^{d-1} v at large v)."""
     d = geom.dimension
-    beta = np.pi ** ((d - 1) / 2) / gamma_function((d + 1) / 2)
+    beta = hemisphere_factor(d)
     out = []
     for i in (0, 1):
         scale = np.sqrt(2 * gamma_m[i] / geom.mass[i])
