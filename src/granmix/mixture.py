@@ -288,7 +288,8 @@ def _freeze(arr: np.ndarray) -> np.ndarray:
 
 
 def hemisphere_factor(dimension: int) -> float:
-    """beta_d = int d sigma Theta(sigma.g)(sigma.g)/|g| = pi^{(d-1)/2}/Gamma((d+1)/2): the
+    """beta_d = int d sigma Theta(sigma.g)(sigma.g)/g = pi^{(d-1)/2}/Gamma((d+1)/2) (g the
+    modulus of the relative velocity **g**): the
     impact-direction integral of the hard-sphere collision rate (pi for d = 3, 2 for d = 2)."""
     from math import lgamma, log, pi
 
