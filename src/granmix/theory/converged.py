@@ -64,7 +64,12 @@ from .sonine import (
 )
 
 __all__ = ["converged_solution", "ConvergedPoint", "solve_point", "cutoff_change",
-           "hcs_distributions", "DEFAULT_LEVEL", "HCS_TOLERANCE", "CUTOFF_TOLERANCE", "MAX_CUTOFF"]
+           "hcs_distributions", "DEFAULT_LEVEL", "HCS_TOLERANCE", "CUTOFF_TOLERANCE", "MAX_CUTOFF",
+           "SOLVER_VERSION"]
+
+#: bump when a change of the method changes the numbers it returns (beyond rounding): stored
+#: converged values (granmix.figures.converged_points) are keyed by it
+SOLVER_VERSION = 1
 
 #: resolution level of :func:`converged_solution` (:meth:`Resolution.level`); level 1
 #: doubles every count of the grid and of the quadratures (docs/converged.md: the table)
