@@ -51,8 +51,12 @@ pkg = pathlib.Path(granmix.__file__).parent
 assert (pkg / "py.typed").is_file(), "py.typed missing"
 n = len(list((pkg / "figures" / "dsmc_reference").glob("*.json")))
 assert n == 39, f"{n} shipped DSMC points, expected 39"
+import json
+conv = json.loads((pkg / "figures" / "converged_reference.json").read_text())["points"]
+assert len(conv) > 100, f"{len(conv)} shipped converged points"
 assert (d.read_text("licenses/LICENSE") or d.read_text("LICENSE") or "").startswith("BSD 3-Clause")
-print("version", granmix.__version__, "| py.typed | 39 shipped DSMC points | LICENSE in the metadata")
+print("version", granmix.__version__, "| py.typed | 39 shipped DSMC points |", len(conv),
+      "shipped converged points | LICENSE in the metadata")
 '
 
 step "granmix --version"
