@@ -3,7 +3,8 @@
 :data:`FIGURES` lists the :class:`~granmix.figures.base.FigureSpec` of each figure in the
 paper's order; :data:`GROUPS` maps a group name to the module whose ``compute(quick)`` provides
 the data of its figures. Figures after the paper's 15 go beyond it (Fig. 16: convergence of the
-Sonine expansion). :func:`granmix.figures.reproduce.reproduce` writes PNG, PDF and CSV of
+Sonine expansion; Fig. 17: the error of the Sonine approximations against the converged
+solution). :func:`granmix.figures.reproduce.reproduce` writes PNG, PDF and CSV of
 each and :mod:`granmix.figures.report` the HTML report.
 """
 
@@ -16,6 +17,7 @@ from . import (
     phase,
     segregation,
     self_diffusion,
+    sonine_error,
     tracer,
 )
 from .base import FigureSpec
@@ -28,6 +30,7 @@ GROUPS = {
     "segregation": segregation,
     "phase": phase,
     "convergence": convergence,  # Fig. 16, beyond the paper (issue 5)
+    "sonine_error": sonine_error,  # Fig. 17, beyond the paper (issue 13)
 }
 
 FIGURES: list[FigureSpec] = [spec for module in GROUPS.values() for spec in module.FIGURES]

@@ -1,9 +1,14 @@
 """Figs. 14, 15: BNE/RBNE phase diagrams in the (sigma_1/sigma_2, m_1/m_2) plane (Sec. 6).
 
 Boundaries Lambda = 0 from :func:`granmix.segregation_diagram.phase_diagram` (vectorized grid +
-marching squares). Fig. 14: alpha = 0.8, x_1 = 0.1 (a) and 0.5 (b), first (dashed) and second
-(solid) Sonine. Fig. 15: x_1 = 0.7, alpha = 0.9, 0.7, 0.5, second Sonine. BNE (Lambda > 0) lies
-above each curve.
+marching squares). The converged boundary (issue 13) is located by Brent's method in
+m_1/m_2 at a few sigma_1/sigma_2 (:func:`boundary_mass_ratio`), starting from the
+second Sonine boundary located the same way, so the shift between them is measured at equal
+sigma_1/sigma_2 (1, 2.5, 4, 5).
+
+Fig. 14: alpha = 0.8, x_1 = 0.1 (a) and 0.5 (b), first (dashed) and second (solid) Sonine.
+Fig. 15: x_1 = 0.7, alpha = 0.9, 0.7, 0.5, second Sonine. BNE (Lambda > 0) lies above each
+curve.
 
 :func:`write_phase_diagram` draws the diagram of any fixed d, x_1 and alphas with requested
 points marked, and writes its boundary data (``granmix segregation --phase-diagram``).
@@ -17,11 +22,15 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from scipy.optimize import brentq
 
 from ..io import atomic_write_text
+from ..mixture import Mixture
 from ..segregation_diagram import phase_diagram
+from ..theory.diffusion import diffusion_coefficients
 from . import style
 from .base import FigureSpec, curve, image_format, put_curve, save_figure
+from .converged_points import converged_values
 
 DIAMETER_RANGE = (1.0, 5.0)
 MASS_RANGE = (0.02, 10.0)
@@ -34,7 +43,90 @@ def _store(data, key, diagram):
         put_curve(data, f"{key}, piece {k}", diameter_ratio=pts[:, 0], mass_ratio=pts[:, 1])
 
 
-def compute(quick: bool, **_) -> dict:
+def _lambda(order, x1, alpha, omega, mass_ratio, cache):
+    mix = Mixture.create(3, x1, mass_ratio, omega, alpha=alpha)
+    if order == "converged":
+        return float(converged_values(mix, cache)["Lambda"])
+    return float(diffusion_coefficients(mix, order).Lambda)
+
+
+def boundary_mass_ratio(order, mole_fraction: float, alpha: float, diameter_ratio: float,
+                        near: float, cache=None) -> float:
+    """m_1/m_2 where Lambda (d = 3, common alpha) changes sign at ``diameter_ratio``, nearest
+    to ``near``: Brent in log(m_1/m_2) (relative tolerance 10^-3) in a bracket [near/1.25,
+    near*1.25], widened by 1.25 up to 4 times until Lambda changes sign; NaN if it never does
+    or Lambda is undefined (flagged) at an end. ``order``: 1, 2 or "converged" (through
+    :func:`granmix.figures.converged_points.converged_values`)."""
+    def f(t):
+        return _lambda(order, mole_fraction, alpha, diameter_ratio, float(np.exp(t)), cache)
+
+    t0, w = float(np.log(near)), float(np.log(1.25))
+    for k in range(1, 5):
+        lo, hi = t0 - k * w, t0 + k * w
+        f_lo, f_hi = f(lo), f(hi)
+        if not (np.isfinite(f_lo) and np.isfinite(f_hi)):
+            return float("nan")
+        if f_lo * f_hi < 0:
+            return float(np.exp(brentq(f, lo, hi, xtol=1e-3)))
+    return float("nan")
+
+
+def converged_diameter_ratios(quick: bool) -> np.ndarray:
+    """Where the converged boundaries of Figs. 14-15 are located (a root takes ~8 points)."""
+    return np.array([4.0]) if quick else np.array([1.0, 2.5, 4.0, 5.0])
+
+
+def _boundary_pair(x1, alpha, omegas, start, cache):
+    """Second Sonine and converged boundary m_1/m_2 at each sigma_1/sigma_2 of ``omegas``
+    (``start``: the second Sonine boundary key's curve, to seed the brackets)."""
+    second, conv = [], []
+    for om in omegas:
+        guess = float(np.exp(np.interp(om, start["diameter_ratio"], np.log(start["mass_ratio"]))))
+        m2 = boundary_mass_ratio(2, x1, alpha, om, guess)
+        second.append(m2)
+        conv.append(boundary_mass_ratio("converged", x1, alpha, om, m2 if np.isfinite(m2)
+                                        else guess, cache))
+    return np.array(second), np.array(conv)
+
+
+def compute_converged(quick: bool, cache=None, data: dict | None = None) -> dict:
+    """The converged boundaries Lambda = 0 of Figs. 14-15 at a few sigma_1/sigma_2 (with the
+    second Sonine boundary located the same way, for the shift)."""
+    if data is None:  # the second Sonine boundaries seed the brackets
+        data = {}
+        _sonine_boundaries(quick, data)
+    om = converged_diameter_ratios(quick)
+    a = FIG14["alpha"]
+    for x1 in FIG14["mole_fractions"]:
+        start = _sorted_piece(data, f"fig14, x1={x1:g}, second Sonine")
+        m2, mc = _boundary_pair(x1, a, om, start, cache)
+        put_curve(data, f"fig14, x1={x1:g}, converged", diameter_ratio=om, mass_ratio=mc,
+                  second_sonine_mass_ratio=m2)
+    x1 = FIG15["mole_fraction"]
+    for a in FIG15["alphas"]:
+        start = _sorted_piece(data, f"fig15, alpha={a:g}, second Sonine")
+        m2, mc = _boundary_pair(x1, a, om, start, cache)
+        put_curve(data, f"fig15, alpha={a:g}, converged", diameter_ratio=om, mass_ratio=mc,
+                  second_sonine_mass_ratio=m2)
+    return data
+
+
+def _sorted_piece(data, key):
+    cur = curve(data, f"{key}, piece 0")
+    order = np.argsort(cur["diameter_ratio"])
+    return {k: v[order] for k, v in cur.items()}
+
+
+def compute(quick: bool, dsmc_cache=None, **_) -> dict:
+    """The Sonine boundaries of Figs. 14-15 (marching squares on a grid) and the converged
+    ones (``dsmc_cache``: the run's cache folder, for the stored converged values)."""
+    data: dict = {}
+    _sonine_boundaries(quick, data)
+    compute_converged(quick, dsmc_cache, data)
+    return data
+
+
+def _sonine_boundaries(quick: bool, data: dict) -> dict:
     res = 160 if quick else 400
     data: dict = {}
     a = FIG14["alpha"]
@@ -51,6 +143,15 @@ def compute(quick: bool, **_) -> dict:
                              resolution=res)
         _store(data, f"fig15, alpha={a:g}, second Sonine", diag[2])
     return data
+
+
+def _converged_line(a, data, key, color, label=None):
+    if f"{key}, converged:mass_ratio" not in data:
+        return
+    cur = curve(data, f"{key}, converged")
+    ok = np.isfinite(cur["mass_ratio"])
+    style.sonine_line(a, cur["diameter_ratio"][ok], cur["mass_ratio"][ok], "converged", color,
+                      label=label, marker="o", markersize=3)
 
 
 def _pieces(data, key):
@@ -77,8 +178,9 @@ def plot_fig14(data, ax=None):
             for cur in _pieces(data, f"fig14, x1={x1:g}, {approx} Sonine"):
                 style.sonine_line(a, cur["diameter_ratio"], cur["mass_ratio"], approx,
                                   style.COLORS[0])
+        _converged_line(a, data, f"fig14, x1={x1:g}", "0.35")
         _axes(a, f"({tag}) $x_1={x1:g}$, $\\alpha=0.8$", 1.4)
-        style.approximation_legend(a, loc="upper center")
+        style.approximation_legend(a, ("first", "second", "converged"), loc="upper center")
     return fig
 
 
@@ -88,7 +190,8 @@ def plot_fig15(data, ax=None):
         for k, cur in enumerate(_pieces(data, f"fig15, alpha={al:g}, second Sonine")):
             style.sonine_line(a, cur["diameter_ratio"], cur["mass_ratio"], "second", color,
                               label=f"$\\alpha={al:g}$" if k == 0 else None)
-    _axes(a, r"second Sonine, $x_1=0.7$", 3.0)
+        _converged_line(a, data, f"fig15, alpha={al:g}", color)
+    _axes(a, r"second Sonine (solid), converged (dash-dot, circles), $x_1=0.7$", 3.0)
     a.legend(loc="upper left")
     return fig
 
@@ -101,6 +204,23 @@ def boundary_at(data, key, diameter_ratio):
                                   np.log(cur["mass_ratio"][order]))))
 
 
+def _converged_at(data, key, diameter_ratio):
+    """(converged, second Sonine) boundary m_1/m_2 at ``diameter_ratio`` (NaN if absent)."""
+    if f"{key}, converged:mass_ratio" not in data:
+        return float("nan"), float("nan")
+    cur = curve(data, f"{key}, converged")
+    at = np.isclose(cur["diameter_ratio"], diameter_ratio)
+    if not np.any(at):
+        return float("nan"), float("nan")
+    return float(cur["mass_ratio"][at][0]), float(cur["second_sonine_mass_ratio"][at][0])
+
+
+def _shift_row(label, data, key):
+    c, s = _converged_at(data, key, 4.0)
+    return (f"{label}: boundary m_1/m_2 at sigma_1/sigma_2=4, converged | second Sonine",
+            f"{c:.4f} | {s:.4f} ({100 * (c / s - 1):+.1f}%)", "(not in the paper)")
+
+
 def _h14(data):
     rows = []
     for x1 in FIG14["mole_fractions"]:
@@ -108,6 +228,7 @@ def _h14(data):
         s = boundary_at(data, f"fig14, x1={x1:g}, second Sonine", 4.0)
         rows.append((f"Fig. 14: boundary m_1/m_2 at sigma_1/sigma_2=4, x_1={x1:g}, first | second",
                      f"{f:.3f} | {s:.3f}", "first Sonine overestimates; BNE shrinks as x_1 grows"))
+        rows.append(_shift_row(f"Fig. 14, x_1={x1:g}", data, f"fig14, x1={x1:g}"))
     return rows
 
 
@@ -115,7 +236,8 @@ def _h15(data):
     vals = [boundary_at(data, f"fig15, alpha={a:g}, second Sonine", 4.0) for a in FIG15["alphas"]]
     return [("Fig. 15: boundary m_1/m_2 at sigma_1/sigma_2=4, alpha=0.9 | 0.7 | 0.5",
              " | ".join(f"{v:.3f}" for v in vals),
-             "dissipation shrinks BNE; 0.9 and 0.7 similar")]
+             "dissipation shrinks BNE; 0.9 and 0.7 similar")] + [
+        _shift_row(f"Fig. 15, alpha={a:g}", data, f"fig15, alpha={a:g}") for a in FIG15["alphas"]]
 
 
 def plot_phase_diagram(diagrams: dict, points=None):
@@ -194,10 +316,13 @@ FIGURES = [
     FigureSpec("fig14_phase_alpha08", 14, "BNE/RBNE phase diagram at alpha = 0.8",
                "Boundary Lambda = 0 between the Brazil-nut (above) and reverse Brazil-nut "
                "(below) regimes of hard spheres with alpha = 0.8, for x_1 = 0.1 (a) and 0.5 (b); "
-               "dashed first Sonine (m_1/m_2 = T_1/T_2, eq. 6.6), solid second Sonine.",
+               "dashed first Sonine (m_1/m_2 = T_1/T_2, eq. 6.6), solid second Sonine; dash-dot "
+               "with circles, granmix's converged solution at sigma_1/sigma_2 = 1, 2.5, 4, 5 "
+               "(beyond the paper).",
                "phase", plot_fig14, _h14),
     FigureSpec("fig15_phase_x07", 15, "BNE/RBNE phase diagram at x_1 = 0.7",
                "Second Sonine boundary Lambda = 0 for hard spheres with x_1 = 0.7 and common "
                "alpha = 0.9, 0.7, 0.5; BNE above each curve. Dissipation raises the boundary, "
-               "strongly at alpha = 0.5.", "phase", plot_fig15, _h15),
+               "strongly at alpha = 0.5. Dash-dot with circles: granmix's converged solution at "
+               "sigma_1/sigma_2 = 1, 2.5, 4, 5 (beyond the paper).", "phase", plot_fig15, _h15),
 ]

@@ -18,6 +18,7 @@ from ..mixture import Mixture
 from ..theory.diffusion import diffusion_coefficients, evaluate_both
 from . import style
 from .base import FigureSpec, curve, put_curve
+from .converged_points import converged_values
 
 ELASTIC_MOLE_FRACTIONS = (0.2, 0.5, 0.8)
 RESTITUTION_CASES = {"a": (0.5, 0.5, 0.9), "b": (0.8, 0.9, 0.7)}
@@ -51,7 +52,9 @@ def sign_change_alpha(mass_ratio: float, diameter_ratio: float, lo=0.3, hi=0.99)
     return brentq(f, al[i], al[i + 1], xtol=1e-12)
 
 
-def compute(quick: bool, **_) -> dict:
+def compute(quick: bool, dsmc_cache=None, **_) -> dict:
+    """Theory curves of Figs. 10-13 (``dsmc_cache``: the run's cache folder, for the stored
+    converged values)."""
     n = 41 if quick else 201
     data: dict = {}
     # Fig. 10
@@ -78,6 +81,60 @@ def compute(quick: bool, **_) -> dict:
         lam = diffusion_coefficients(Mixture.create(3, 0.5, 2.0, om, alpha=alpha), 2).Lambda
         put_curve(data, f"fig13, omega={om:g}", alpha=alpha, Lambda_ratio=lam / lam[-1],
                   Lambda_2=lam)
+    compute_converged(quick, dsmc_cache, data)
+    return data
+
+
+def critical_mole_fraction_converged(case: str, cache=None) -> float:
+    """x_1c of the converged solution for restitution case ``'b'`` (Fig. 11), by Brent in a
+    bracket of +-0.05 around the second Sonine x_1c (x_1 to 10^-4). Case ``'a'`` is 0.5 by
+    the exchange symmetry of its two species."""
+    if case == "a":
+        return 0.5
+    a11, a22, a12 = RESTITUTION_CASES[case]
+
+    def lam(x):
+        return float(converged_values(Mixture(3, x, 1.0, 1.0, a11, a22, a12), cache)["Lambda"])
+    x2 = critical_mole_fraction(case, 2)
+    return brentq(lam, x2 - 0.05, x2 + 0.05, xtol=1e-4)
+
+
+def converged_abscissae(quick: bool) -> dict[str, np.ndarray]:
+    """Where the converged curves of Figs. 10-13 are evaluated (a point takes seconds)."""
+    if quick:
+        return {"omega": np.array([2.0, 4.0]), "x_1": np.array([0.2, 0.8]),
+                "alpha": np.array([0.5, 1.0])}
+    return {"omega": np.array([1.0, 2.0, 3.0, 4.0, 5.0]),
+            "x_1": np.round(np.linspace(0.0, 1.0, 6), 2),
+            "alpha": np.array([0.4, 0.5, 0.6, 0.8, 1.0])}
+
+
+def compute_converged(quick: bool, cache=None, data: dict | None = None) -> dict:
+    """The converged Lambda of Figs. 10-13 (Lambda(alpha)/Lambda(1) for Figs. 12-13), and in
+    the full run the converged x_1c of Fig. 11 (b)."""
+    data = {} if data is None else data
+    ab = converged_abscissae(quick)
+    om = ab["omega"]
+    for x1 in ELASTIC_MOLE_FRACTIONS:
+        v = converged_values(Mixture.create(3, x1, om**3, om, alpha=1.0), cache)
+        put_curve(data, f"fig10, x1={x1:g}, converged", diameter_ratio=om, mass_ratio=om**3,
+                  Lambda=v["Lambda"])
+    for case, (a11, a22, a12) in RESTITUTION_CASES.items():
+        v = converged_values(Mixture(3, ab["x_1"], 1.0, 1.0, a11, a22, a12), cache)
+        put_curve(data, f"fig11, case {case}, converged", x_1=ab["x_1"], Lambda=v["Lambda"])
+    if not quick:
+        put_curve(data, "fig11, converged critical x_1", case=[0, 1],
+                  x_1c=[critical_mole_fraction_converged(c, cache) for c in "ab"])
+    al = ab["alpha"]
+    if al[-1] != 1.0:
+        raise ValueError("the converged abscissae of Figs. 12-13 must end at alpha = 1")
+    for key, mixes in (("fig12, mu", [(mu, 2.0) for mu in FIG12_MASS_RATIOS]),
+                       ("fig13, omega", [(2.0, o) for o in FIG13_DIAMETER_RATIOS])):
+        for mu, o in mixes:
+            lam = converged_values(Mixture.create(3, 0.5, mu, o, alpha=al), cache)["Lambda"]
+            tag = _MU_LABEL[mu] if key == "fig12, mu" else f"{o:g}"
+            put_curve(data, f"{key}={tag}, converged", alpha=al, Lambda_ratio=lam / lam[-1],
+                      Lambda=lam)
     return data
 
 
@@ -87,6 +144,7 @@ def plot_fig10(data, ax=None):
         cur = curve(data, f"fig10, x1={x1:g}")
         style.sonine_line(a, cur["diameter_ratio"], cur["Lambda_2"], "second", color,
                           label=f"({tag}) $x_1={x1:g}$")
+        _converged(a, data, f"fig10, x1={x1:g}", "diameter_ratio", "Lambda", color)
     cur = curve(data, f"fig10, x1={ELASTIC_MOLE_FRACTIONS[0]:g}")
     style.sonine_line(a, cur["diameter_ratio"], cur["Lambda_1"], "first", "0.4",
                       label=r"$\Lambda[1]$ (all $x_1$)")
@@ -94,8 +152,18 @@ def plot_fig10(data, ax=None):
     a.set_ylabel(r"$\Lambda[2]$")
     a.set_xlim(1, 5)
     a.set_title(r"elastic, $d=3$, $m_1/m_2=(\sigma_1/\sigma_2)^3$")
-    a.legend(loc="upper left")
+    leg = a.legend(loc="upper left")
+    a.add_artist(leg)
+    style.approximation_legend(a, ("second", "converged"), loc="lower right")
     return fig
+
+
+def _converged(a, data, key, xcol, ycol, color):
+    """The converged curve ``key`` (dash-dot with circles at its points), if computed."""
+    if f"{key}, converged:{xcol}" in data:
+        cur = curve(data, f"{key}, converged")
+        style.sonine_line(a, cur[xcol], cur[ycol], "converged", color, marker="o",
+                          markersize=2.5)
 
 
 def plot_fig11(data, ax=None):
@@ -107,6 +175,7 @@ def plot_fig11(data, ax=None):
                f"$\\alpha_{{12}}={a12:g}$")
         style.sonine_line(a, cur["x_1"], cur["Lambda_2"], "second", color, label=lab)
         style.sonine_line(a, cur["x_1"], cur["Lambda_1"], "first", color)
+        _converged(a, data, f"fig11, case {case}", "x_1", "Lambda", color)
     a.axhline(0, color="0.7", linewidth=0.6, zorder=0)
     a.set_xlabel(r"$x_1$")
     a.set_ylabel(r"$\Lambda$")
@@ -114,7 +183,7 @@ def plot_fig11(data, ax=None):
     a.set_title(r"$d=3$, $m_1=m_2$, $\sigma_1=\sigma_2$")
     leg = a.legend(loc="upper center", fontsize=6.5)
     a.add_artist(leg)
-    style.approximation_legend(a, loc="lower left")
+    style.approximation_legend(a, ("first", "second", "converged"), loc="lower left")
     return fig
 
 
@@ -123,13 +192,16 @@ def _plot_ratio(data, ax, keys, labels, title):
     for color, key, lab in zip(style.COLORS, keys, labels):
         cur = curve(data, key)
         style.sonine_line(a, cur["alpha"], cur["Lambda_ratio"], "second", color, label=lab)
+        _converged(a, data, key, "alpha", "Lambda_ratio", color)
     a.axhline(0, color="0.7", linewidth=0.6, zorder=0)
     a.axvspan(0.4, 0.5, color="0.93", zorder=-1, linewidth=0)
     a.set_xlabel(r"$\alpha$")
     a.set_ylabel(r"$\Lambda(\alpha)/\Lambda(1)$")
     a.set_xlim(0.4, 1.0)
     a.set_title(title)
-    a.legend(loc="lower right")
+    leg = a.legend(loc="lower right")
+    a.add_artist(leg)
+    style.approximation_legend(a, ("second", "converged"), loc="lower left")
     return fig
 
 
@@ -137,14 +209,14 @@ def plot_fig12(data, ax=None):
     return _plot_ratio(data, ax, [f"fig12, mu={_MU_LABEL[m]}" for m in FIG12_MASS_RATIOS],
                        [f"({t}) $m_1/m_2={_MU_LABEL[m]}$" for t, m in zip("abc",
                                                                            FIG12_MASS_RATIOS)],
-                       r"second Sonine, $x_1=0.5$, $\sigma_1/\sigma_2=2$")
+                       r"$x_1=0.5$, $\sigma_1/\sigma_2=2$")
 
 
 def plot_fig13(data, ax=None):
     return _plot_ratio(data, ax, [f"fig13, omega={o:g}" for o in FIG13_DIAMETER_RATIOS],
                        [f"({t}) $\\sigma_1/\\sigma_2={o:g}$" for t, o in zip("abc",
                                                                               FIG13_DIAMETER_RATIOS)],
-                       r"second Sonine, $x_1=0.5$, $m_1/m_2=2$")
+                       r"$x_1=0.5$, $m_1/m_2=2$")
 
 
 def _h10(data):
@@ -152,8 +224,25 @@ def _h10(data):
              for x in ELASTIC_MOLE_FRACTIONS)
     hi = max(np.nanmax(np.abs(curve(data, f"fig10, x1={x:g}")["Lambda_1"]))
              for x in ELASTIC_MOLE_FRACTIONS)
-    return [("Fig. 10: min Lambda[2] for sigma_1/sigma_2 > 1 | max |Lambda[1]|",
+    rows = [("Fig. 10: min Lambda[2] for sigma_1/sigma_2 > 1 | max |Lambda[1]|",
              f"{lo:.4f} | {hi:.1e}", "Lambda[2] > 0 (BNE), Lambda[1] = 0")]
+    for x in ELASTIC_MOLE_FRACTIONS:
+        c = _converged_at(data, f"fig10, x1={x:g}", "diameter_ratio", 5.0, "Lambda")
+        s2 = float(np.interp(5.0, *(curve(data, f"fig10, x1={x:g}")[k]
+                                    for k in ("diameter_ratio", "Lambda_2"))))
+        if np.isfinite(c):
+            rows.append((f"Fig. 10: Lambda at sigma_1/sigma_2=5, x_1={x:g}, converged | second",
+                         f"{c:.4f} | {s2:.4f}", "(not in the paper)"))
+    return rows
+
+
+def _converged_at(data, key, xcol, x, ycol):
+    """The converged ``ycol`` of curve ``key`` at abscissa ``x`` (NaN if not computed)."""
+    if f"{key}, converged:{xcol}" not in data:
+        return float("nan")
+    cur = curve(data, f"{key}, converged")
+    at = np.isclose(cur[xcol], x)
+    return float(cur[ycol][at][0]) if np.any(at) else float("nan")
 
 
 def _h11(data):
@@ -166,6 +255,14 @@ def _h11(data):
     r = cur["Lambda_2"][0] / cur["Lambda_1"][0]
     rows.append(("Fig. 11 (b): Lambda[2]/Lambda[1] at x_1 -> 0", f"{r:.2f}",
                  "differences of about 800%"))
+    if "fig11, converged critical x_1:x_1c" in data:
+        xc = curve(data, "fig11, converged critical x_1")["x_1c"]
+        rows.append(("Fig. 11 (b): x_1c of the converged solution", f"{xc[1]:.4f}",
+                     "(not in the paper)"))
+    c = _converged_at(data, "fig11, case b", "x_1", 0.0, "Lambda")
+    if np.isfinite(c):
+        rows.append(("Fig. 11 (b): Lambda at x_1 -> 0, converged | second Sonine",
+                     f"{c:.4f} | {cur['Lambda_2'][0]:.4f}", "(not in the paper)"))
     return rows
 
 
@@ -182,10 +279,18 @@ def _h12(data):
 
 
 def _h13(data):
-    return [(f"Fig. 13: alpha where Lambda changes sign, sigma_1/sigma_2={om:g}",
+    rows = [(f"Fig. 13: alpha where Lambda changes sign, sigma_1/sigma_2={om:g}",
              f"{sign_change_alpha(2.0, om):.3f}",
              "sign change at high inelasticity for sigma_1/sigma_2 = 5" if om == 5
              else "no sign change mentioned") for om in (3.0, 5.0)]
+    for om in (3.0, 5.0):
+        c = _converged_at(data, f"fig13, omega={om:g}", "alpha", 0.5, "Lambda_ratio")
+        if np.isfinite(c):
+            s2 = float(np.interp(0.5, *(curve(data, f"fig13, omega={om:g}")[k]
+                                        for k in ("alpha", "Lambda_ratio"))))
+            rows.append((f"Fig. 13: Lambda(0.5)/Lambda(1), sigma_1/sigma_2={om:g}, converged | "
+                         "second", f"{c:.3f} | {s2:.3f}", "(not in the paper)"))
+    return rows
 
 
 FIGURES = [
@@ -193,22 +298,26 @@ FIGURES = [
                "Second Sonine thermal diffusion factor of an elastic mixture of hard spheres of "
                "equal mass density (m_1/m_2 = (sigma_1/sigma_2)^3) versus the size ratio for "
                "x_1 = 0.2, 0.5 and 0.8. It is positive (Brazil-nut effect), while the first "
-               "Sonine factor (grey dashed) is zero for every elastic dilute mixture.",
+               "Sonine factor (grey dashed) is zero for every elastic dilute mixture. The dash-dot "
+               "curves with circles are granmix's converged solution (beyond the paper).",
                "segregation", plot_fig10, _h10),
     FigureSpec("fig11_lambda_restitution", 11, "Lambda for mixtures differing only in restitution",
                "Thermal diffusion factor versus x_1 for species of equal mass and size that "
                "differ only in their coefficients of restitution; solid second Sonine, dashed "
                "first Sonine. Segregation is caused by inelasticity alone, and Lambda changes "
-               "sign at a critical mole fraction (0.5 in case (a), by symmetry).",
+               "sign at a critical mole fraction (0.5 in case (a), by symmetry). Dash-dot with "
+               "circles: granmix's converged solution (beyond the paper).",
                "segregation", plot_fig11, _h11),
     FigureSpec("fig12_lambda_alpha_mass", 12, "Lambda(alpha)/Lambda(1) for three mass ratios",
                "Second Sonine Lambda(alpha)/Lambda(1) versus the common coefficient of "
                "restitution for an equimolar mixture with sigma_1/sigma_2 = 2 and m_1/m_2 = 4, "
-               "8 and 1/4. The shaded strip alpha < 0.5 lies outside the paper's range.",
+               "8 and 1/4; dash-dot with circles, granmix's converged solution (beyond the "
+               "paper). The shaded strip alpha < 0.5 lies outside the paper's range.",
                "segregation", plot_fig12, _h12),
     FigureSpec("fig13_lambda_alpha_size", 13, "Lambda(alpha)/Lambda(1) for three size ratios",
                "Second Sonine Lambda(alpha)/Lambda(1) versus alpha for an equimolar mixture with "
                "m_1/m_2 = 2 and sigma_1/sigma_2 = 1, 3 and 5. For the large size ratios Lambda "
-               "changes sign at strong inelasticity (the large particles then sink).",
+               "changes sign at strong inelasticity (the large particles then sink). Dash-dot with "
+               "circles: granmix's converged solution (beyond the paper).",
                "segregation", plot_fig13, _h13),
 ]

@@ -3,7 +3,9 @@
 Theory: first Sonine eq. (3.31) and second Sonine eq. (3.30) (corrected, see
 :func:`granmix.self_diffusion_coefficient`), each divided by its own elastic value.
 DSMC: self-diffusion of mechanically equivalent particles in the HCS, through
-:mod:`granmix.figures.dsmc_points` (absent until granmix.dsmc is merged).
+:mod:`granmix.figures.dsmc_points`. The converged solution (docs/converged.md; the tracer
+limit of identical particles, x_1 = 0, which gives the self-diffusion coefficient at any
+x_1), through :mod:`granmix.figures.converged_points`, on 10 values of alpha.
 """
 
 from __future__ import annotations
@@ -12,9 +14,11 @@ from pathlib import Path
 
 import numpy as np
 
+from ..mixture import Mixture
 from ..theory.diffusion import self_diffusion_coefficient
 from . import style
 from .base import FigureSpec, curve, put_curve
+from .converged_points import converged_values
 from .dsmc_points import DSMCRequest, describe_run, ratio_series, scale_for
 
 DIMENSIONS = (2, 3)
@@ -34,6 +38,7 @@ def compute(quick: bool, dsmc_cache: Path | None = None) -> dict:
             D1 = self_diffusion_coefficient(d, 1.0, order)
             put_curve(data, f"d={d}, {approx} Sonine", alpha=alpha, D_ratio=D / D1,
                       D_star=D)
+    compute_converged(quick, dsmc_cache, data)
     scale = scale_for(quick)
     for d in DIMENSIONS:
         reqs = [DSMCRequest("self", d, alpha_11=a, alpha_22=a, alpha_12=a, scale=scale)
@@ -45,6 +50,21 @@ def compute(quick: bool, dsmc_cache: Path | None = None) -> dict:
     return data
 
 
+def converged_alphas(quick: bool) -> np.ndarray:
+    return np.array([0.5, 1.0]) if quick else np.round(np.linspace(0.1, 1.0, 10), 2)
+
+
+def compute_converged(quick: bool, cache: Path | None = None, data: dict | None = None) -> dict:
+    """The converged self-diffusion D(alpha)/D(1) of d = 2, 3 (x_1 = 0, identical species)."""
+    data = {} if data is None else data
+    alpha = converged_alphas(quick)
+    for d in DIMENSIONS:
+        D = converged_values(Mixture.create(d, 0.0, 1.0, 1.0, alpha=alpha), cache)["D_star"]
+        D1 = converged_values(Mixture.create(d, 0.0, 1.0, 1.0, alpha=1.0), cache)["D_star"]
+        put_curve(data, f"d={d}, converged", alpha=alpha, D_ratio=D / D1, D_star=D)
+    return data
+
+
 def plot(data: dict, ax=None):
     fig, axes = style.new_figure(2, ax)
     for a, d in zip(axes, DIMENSIONS):
@@ -52,13 +72,17 @@ def plot(data: dict, ax=None):
         for approx in ("first", "second"):
             cur = curve(data, f"d={d}, {approx} Sonine")
             style.sonine_line(a, cur["alpha"], cur["D_ratio"], approx, c)
+        if f"d={d}, converged:alpha" in data:
+            cur = curve(data, f"d={d}, converged")
+            style.sonine_line(a, cur["alpha"], cur["D_ratio"], "converged", "0.35")
         cur = curve(data, f"d={d}, DSMC")
         style.dsmc_points(a, cur["alpha"], cur["D_ratio"], cur["D_ratio_error"], c)
         a.set_xlabel(r"$\alpha$")
         a.set_ylabel(r"$D(\alpha)/D(1)$")
         a.set_title("hard disks ($d=2$)" if d == 2 else "hard spheres ($d=3$)")
         a.set_xlim(0.1, 1.0)
-        style.approximation_legend(a, ("first", "second"), dsmc=True, loc="upper right")
+        style.approximation_legend(a, ("first", "second", "converged"), dsmc=True,
+                                  loc="upper right")
     return fig
 
 
@@ -71,6 +95,12 @@ def headline(data: dict) -> list:
         rows.append((f"Fig. 1, d={d}: D(0.1)/D(1), first | second Sonine",
                      f"{f['D_ratio'][i]:.3f} | {s['D_ratio'][i]:.3f}",
                      "second Sonine below first; closer to DSMC (esp. disks)"))
+        if f"d={d}, converged:alpha" in data:
+            c = curve(data, f"d={d}, converged")
+            at = np.isclose(c["alpha"], 0.1)
+            if np.any(at):
+                rows.append((f"Fig. 1, d={d}: D(0.1)/D(1), converged",
+                             f"{float(c['D_ratio'][at][0]):.3f}", "(not in the paper)"))
     return rows
 
 
@@ -81,5 +111,6 @@ FIGURES = [FigureSpec(
              "restitution alpha; left hard disks, right hard spheres. Dashed: first Sonine "
              "approximation (eq. 3.31); solid: second Sonine approximation (eq. 3.30 as "
              "corrected in granmix); symbols: granmix DSMC with one-standard-error bars "
-             "(normalized by the DSMC elastic value) when the DSMC module is installed."),
+             "(normalized by the DSMC elastic value); dash-dot, granmix's converged solution "
+             "(beyond the paper)."),
     group="self_diffusion", plot=plot, headline=headline, uses_dsmc=True)]

@@ -32,6 +32,7 @@ from ..mixture import Mixture
 from ..theory.diffusion import diffusion_coefficients
 from . import style
 from .base import FigureSpec, curve, put_curve
+from .converged_points import converged_values
 from .dsmc_points import DSMCRequest, describe_run, ratio_series, scale_for
 
 DIAMETER_RATIO = 0.5
@@ -53,13 +54,13 @@ def tracer_diffusion(mixture: Mixture, order: int) -> np.ndarray:
         return diffusion_coefficients(mixture, order).D_star
 
 
-def tracer_diffusion_converged(mixture: Mixture) -> np.ndarray:
-    """Tracer D* (x_1 = 0) of the converged solution (docs/converged.md); NaN where flagged."""
+def tracer_diffusion_converged(mixture: Mixture, cache: Path | None = None) -> np.ndarray:
+    """Tracer D* (x_1 = 0) of the converged solution (docs/converged.md); NaN where flagged.
+    Through :func:`granmix.figures.converged_points.converged_values` (shipped values, the
+    run's ``cache``)."""
     if np.any(np.asarray(mixture.mole_fraction) != 0):
         raise ValueError("tracer_diffusion_converged needs mole_fraction = 0 (the tracer limit)")
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", RuntimeWarning)
-        return diffusion_coefficients(mixture, "converged").D_star
+    return converged_values(mixture, cache)["D_star"]
 
 
 def _converged_fig2_alphas(quick):
@@ -98,16 +99,7 @@ def compute(quick: bool, dsmc_cache: Path | None = None) -> dict:
         D = tracer_diffusion(mix, order)
         put_curve(data, f"fig3, {approx} Sonine", mass_ratio=mu,
                   D_ratio=D / tracer_diffusion(el, order), D_star=D)
-    # the converged solution, on fewer abscissae
-    a12c = _converged_fig2_alphas(quick)
-    D = tracer_diffusion_converged(Mixture(3, 0.0, FIG2_MASS_RATIO, DIAMETER_RATIO, 1.0,
-                                           FIG2_ALPHA_22, a12c))
-    put_curve(data, "fig2, converged", alpha_12=a12c,
-              D_ratio=D / tracer_diffusion_converged(ref), D_star=D)
-    muc = _converged_fig3_mass(quick)
-    D = tracer_diffusion_converged(Mixture.create(3, 0.0, muc, DIAMETER_RATIO, alpha=FIG3_ALPHA))
-    D_el = tracer_diffusion_converged(Mixture.create(3, 0.0, muc, DIAMETER_RATIO, alpha=1.0))
-    put_curve(data, "fig3, converged", mass_ratio=muc, D_ratio=D / D_el, D_star=D)
+    compute_converged(quick, dsmc_cache, data)
     # DSMC (tracer scheme)
     scale = scale_for(quick)
     reqs = [DSMCRequest("tracer", 3, FIG2_MASS_RATIO, DIAMETER_RATIO, 1.0, FIG2_ALPHA_22,
@@ -128,6 +120,25 @@ def compute(quick: bool, dsmc_cache: Path | None = None) -> dict:
     put_curve(data, "fig3, DSMC", mass_ratio=_dsmc_fig3_mass(quick), D_ratio=vals,
               D_ratio_error=errs)
     data["dsmc_status"] = np.array(describe_run(scale))
+    return data
+
+
+def compute_converged(quick: bool, cache: Path | None = None, data: dict | None = None) -> dict:
+    """The converged curves of Figs. 2 and 3, on fewer abscissae, each divided by the
+    converged value at its reference point."""
+    data = {} if data is None else data
+    a12c = _converged_fig2_alphas(quick)
+    D = tracer_diffusion_converged(Mixture(3, 0.0, FIG2_MASS_RATIO, DIAMETER_RATIO, 1.0,
+                                           FIG2_ALPHA_22, a12c), cache)
+    ref = Mixture(3, 0.0, FIG2_MASS_RATIO, DIAMETER_RATIO, 1.0, FIG2_ALPHA_22, 1.0)
+    put_curve(data, "fig2, converged", alpha_12=a12c,
+              D_ratio=D / tracer_diffusion_converged(ref, cache), D_star=D)
+    muc = _converged_fig3_mass(quick)
+    D = tracer_diffusion_converged(Mixture.create(3, 0.0, muc, DIAMETER_RATIO, alpha=FIG3_ALPHA),
+                                   cache)
+    D_el = tracer_diffusion_converged(Mixture.create(3, 0.0, muc, DIAMETER_RATIO, alpha=1.0),
+                                      cache)
+    put_curve(data, "fig3, converged", mass_ratio=muc, D_ratio=D / D_el, D_star=D)
     return data
 
 
