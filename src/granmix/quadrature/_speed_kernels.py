@@ -166,3 +166,209 @@ def pair_tables(d, kappa, v1, w1, idx1, val1, n_basis_1, v2, w2, idx2, val2, n_b
                 loc1a[k] = 0.0
                 loc1b[k] = 0.0
     return t0, t1a, t1b
+
+
+@njit(cache=True, inline="always")
+def _cubic_pieces(x, inv_h, n_int, coef, out):
+    """As :func:`_cubic_basis`, from the polynomial pieces of the B-splines: ``coef[j, e, r]``
+    is the coefficient of t^e (t = x/h - j) of B-spline j + r on knot interval j
+    (:func:`granmix.quadrature.speed_grid.piece_coefficients`). No division."""
+    y = x * inv_h
+    j = int(y)
+    if j >= n_int:
+        j = n_int - 1
+    t = y - j
+    for r in range(4):
+        out[r] = ((coef[j, 3, r] * t + coef[j, 2, r]) * t + coef[j, 1, r]) * t + coef[j, 0, r]
+    return j
+
+
+@njit(cache=True, nogil=True)
+def joint_pair_tables(d, same, kappa_1, kappa_2,
+                      v1, w1, idx1, val1, n_basis_1, h1, n_int_1, coef_1,
+                      v2, w2, idx2, val2, n_basis_2, h2, n_int_2, coef_2,
+                      pair_x, pair_w, sig_s, sig_c, sig_w, phi_c, phi_w):
+    """The tables of both ordered pairs (i, j) and (j, i) of :func:`pair_tables` in one pass
+    over the pre-collision quadrature of the pair (v1 a node of species i, v2 of species j).
+
+    kappa_1 = mu_ji (1 + alpha_ij) (particle 1, species i, test basis 1), kappa_2 = mu_ij
+    (1 + alpha_ij) (particle 2, species j, test basis 2). Returns (T0, T1a, T1b) of (i, j),
+    shapes (K_i, K_j, K_i), and of (j, i), shapes (K_j, K_i, K_j) (trial of particle 1 first
+    as always: species j's index leads). Particle 2's gain is computed in its own frame,
+    exactly as :func:`pair_tables` of (j, i) computes particle 1's: g-hat' = -g-hat, the
+    azimuth measured from the same perpendicular direction (the azimuth and impact rules are
+    symmetric, so this is the same quadrature of the same integral).
+
+    ``same``: i = j (identical bases, kappa_1 = kappa_2). Exchange symmetry: the (q, p)
+    contribution to particle 1 is the (p, q) contribution to particle 2, so only p <= q are
+    visited, and both particles' contributions go to the one set of tables (returned twice).
+    """
+    t0 = np.zeros((n_basis_1, n_basis_2, n_basis_1))
+    t1a = np.zeros((n_basis_1, n_basis_2, n_basis_1))
+    t1b = np.zeros((n_basis_1, n_basis_2, n_basis_1))
+    if same:
+        u0, u1a, u1b = t0, t1a, t1b
+    else:
+        u0 = np.zeros((n_basis_2, n_basis_1, n_basis_2))
+        u1a = np.zeros((n_basis_2, n_basis_1, n_basis_2))
+        u1b = np.zeros((n_basis_2, n_basis_1, n_basis_2))
+    vmax1 = n_int_1 * h1
+    vmax2 = n_int_2 * h2
+    # a cheap test on the square before the square root (loose: the exact test follows)
+    cut1 = (vmax1 * (1.0 + 1e-12)) ** 2
+    cut2 = (vmax2 * (1.0 + 1e-12)) ** 2
+    inv_h1 = 1.0 / h1
+    inv_h2 = 1.0 / h2
+    # particle 1: gain - loss against psi_k of species i (T0, T1a, T1b), particle 2: of j
+    loc0 = np.zeros(n_basis_1)
+    loc1 = np.zeros(n_basis_1)
+    loc2 = np.zeros(n_basis_1)
+    mloc0 = np.zeros(n_basis_2)
+    mloc1 = np.zeros(n_basis_2)
+    mloc2 = np.zeros(n_basis_2)
+    buf = np.empty(4)
+    n_pair = pair_x.shape[0]
+    n_sig = sig_s.shape[0]
+    n_phi = phi_c.shape[0]
+    # the impact rule's products, once: c_nf = sqrt(1 - s^2) cos(phi), w_nf = w_n w_f s
+    c_nf = np.empty((n_sig, n_phi))
+    w_nf = np.empty((n_sig, n_phi))
+    w_all = 0.0
+    for n_ in range(n_sig):
+        for f in range(n_phi):
+            c_nf[n_, f] = sig_c[n_] * phi_c[f]
+            w_nf[n_, f] = sig_w[n_] * phi_w[f] * sig_s[n_]
+            w_all += w_nf[n_, f]
+    # d = 2: the pair angle's nodes do not depend on the speeds
+    cos_2 = np.empty(n_pair)
+    wm_2 = np.empty(n_pair)
+    for m in range(n_pair):
+        cos_2[m] = np.cos(np.pi * pair_x[m] * pair_x[m])
+        wm_2[m] = pair_w[m] * 2.0 * np.pi * pair_x[m]
+    for p in range(v1.shape[0]):
+        a_ = v1[p]
+        a2 = a_ * a_
+        q0 = p if same else 0
+        for q in range(q0, v2.shape[0]):
+            b_ = v2[q]
+            b2 = b_ * b_
+            both = not same or q != p
+            lo = n_basis_1
+            hi = -1
+            lo2 = n_basis_2
+            hi2 = -1
+            rate = 0.0
+            rate_dot = 0.0
+            for m in range(n_pair):
+                if d == 3:
+                    g_lo = abs(a_ - b_)
+                    g = g_lo + (a_ + b_ - g_lo) * pair_x[m]
+                    wm = pair_w[m] * (a_ + b_ - g_lo) * g / (a_ * b_)
+                    cos_t = (a2 + b2 - g * g) / (2.0 * a_ * b_)
+                else:
+                    wm = wm_2[m]
+                    cos_t = cos_2[m]
+                    g = np.sqrt(max(a2 + b2 - 2.0 * a_ * b_ * cos_t, 0.0))
+                if g <= 0.0:
+                    continue
+                dot12 = a_ * b_ * cos_t
+                ga = (a2 - dot12) / g  # g-hat . v1
+                gb = np.sqrt(max(a2 - ga * ga, 0.0))  # |v1 perpendicular to g|
+                ga2 = (b2 - dot12) / g  # particle 2's frame: (-g-hat) . v2
+                gb2 = np.sqrt(max(b2 - ga2 * ga2, 0.0))
+                wmg = wm * g
+                rate += wmg * w_all
+                rate_dot += wmg * w_all * dot12
+                for n_ in range(n_sig):
+                    s = sig_s[n_]
+                    kgs = kappa_1 * g * s
+                    kgs2 = kappa_2 * g * s
+                    sga = s * ga
+                    sga2 = s * ga2
+                    sg = s * g
+                    for f in range(n_phi):
+                        wt = wmg * w_nf[n_, f]
+                        sv1 = sga + c_nf[n_, f] * gb
+                        vp2 = a2 - 2.0 * kgs * sv1 + kgs * kgs
+                        if vp2 < cut1:
+                            vp = np.sqrt(max(vp2, 0.0))
+                            if vp < vmax1:
+                                j = _cubic_pieces(vp, inv_h1, n_int_1, coef_1, buf)
+                                dot1 = a2 - kgs * sv1
+                                dot2 = dot12 - kgs * (sv1 - sg)
+                                for r in range(4):
+                                    t = wt * buf[r]
+                                    loc0[j + r] += t
+                                    loc1[j + r] += t * dot1
+                                    loc2[j + r] += t * dot2
+                                if j < lo:
+                                    lo = j
+                                if j + 3 > hi:
+                                    hi = j + 3
+                        if both:
+                            sv2 = sga2 + c_nf[n_, f] * gb2
+                            vq2 = b2 - 2.0 * kgs2 * sv2 + kgs2 * kgs2
+                            if vq2 < cut2:
+                                vq = np.sqrt(max(vq2, 0.0))
+                                if vq < vmax2:
+                                    j = _cubic_pieces(vq, inv_h2, n_int_2, coef_2, buf)
+                                    dot1 = b2 - kgs2 * sv2
+                                    dot2 = dot12 - kgs2 * (sv2 - sg)
+                                    for r in range(4):
+                                        t = wt * buf[r]
+                                        mloc0[j + r] += t
+                                        mloc1[j + r] += t * dot1
+                                        mloc2[j + r] += t * dot2
+                                    if j < lo2:
+                                        lo2 = j
+                                    if j + 3 > hi2:
+                                        hi2 = j + 3
+            # loss: psi_k(v1) (psi_k(v2)) times the collision rate (the same quadrature)
+            jp = idx1[p]
+            for r in range(4):
+                loc0[jp + r] -= rate * val1[p, r]
+                loc1[jp + r] -= rate * a2 * val1[p, r]
+                loc2[jp + r] -= rate_dot * val1[p, r]
+            if jp < lo:
+                lo = jp
+            if jp + 3 > hi:
+                hi = jp + 3
+            wpq = w1[p] * w2[q] / d
+            for ra in range(4):
+                ia = idx1[p] + ra
+                for rb in range(4):
+                    ib = idx2[q] + rb
+                    f_ = wpq * val1[p, ra] * val2[q, rb]
+                    for k in range(lo, hi + 1):
+                        t0[ia, ib, k] += d * f_ * loc0[k]
+                        t1a[ia, ib, k] += f_ * loc1[k]
+                        t1b[ia, ib, k] += f_ * loc2[k]
+            for k in range(lo, hi + 1):
+                loc0[k] = 0.0
+                loc1[k] = 0.0
+                loc2[k] = 0.0
+            if not both:
+                continue
+            jq = idx2[q]
+            for r in range(4):
+                mloc0[jq + r] -= rate * val2[q, r]
+                mloc1[jq + r] -= rate * b2 * val2[q, r]
+                mloc2[jq + r] -= rate_dot * val2[q, r]
+            if jq < lo2:
+                lo2 = jq
+            if jq + 3 > hi2:
+                hi2 = jq + 3
+            for rb in range(4):
+                ib = idx2[q] + rb
+                for ra in range(4):
+                    ia = idx1[p] + ra
+                    f_ = wpq * val2[q, rb] * val1[p, ra]
+                    for k in range(lo2, hi2 + 1):
+                        u0[ib, ia, k] += d * f_ * mloc0[k]
+                        u1a[ib, ia, k] += f_ * mloc1[k]
+                        u1b[ib, ia, k] += f_ * mloc2[k]
+            for k in range(lo2, hi2 + 1):
+                mloc0[k] = 0.0
+                mloc1[k] = 0.0
+                mloc2[k] = 0.0
+    return t0, t1a, t1b, u0, u1a, u1b

@@ -18,8 +18,11 @@ impact direction. Every quadrature is refined together with the knots
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-from functools import cached_property
+import threading
+from collections import OrderedDict
+from dataclasses import astuple, dataclass
+from fractions import Fraction
+from functools import cache, cached_property
 from math import pi
 
 import numpy as np
@@ -28,7 +31,9 @@ from scipy.interpolate import BSpline
 from . import _speed_kernels
 from .engine import sphere_area
 
-__all__ = ["Resolution", "SpeedBasis", "CollisionTables", "collision_tables"]
+__all__ = ["Resolution", "SpeedBasis", "CollisionTables", "collision_tables",
+           "pair_collision_tables", "reduced_pair_tables", "scaled_tables", "table_key",
+           "piece_coefficients", "TABLE_CACHE_BYTES", "clear_table_cache", "table_cache_info"]
 
 
 @dataclass(frozen=True)
@@ -212,3 +217,184 @@ def collision_tables(kappa: float, basis_i: SpeedBasis, basis_j: SpeedBasis,
             t = _merge_first_two(t, axis)
         even.append(t * factor)
     return CollisionTables(*even)
+
+
+# ------------------------------------------------------------------ both ordered pairs at once
+
+
+def _exact_bspline(knots, i, k, x):
+    """B-spline i of degree k on ``knots`` at x (Fractions, Cox-de Boor, 0/0 = 0)."""
+    if k == 0:
+        return Fraction(1) if knots[i] <= x < knots[i + 1] else Fraction(0)
+    out = Fraction(0)
+    if knots[i + k] != knots[i]:
+        out += (x - knots[i]) / (knots[i + k] - knots[i]) * _exact_bspline(knots, i, k - 1, x)
+    if knots[i + k + 1] != knots[i + 1]:
+        out += ((knots[i + k + 1] - x) / (knots[i + k + 1] - knots[i + 1])
+                * _exact_bspline(knots, i + 1, k - 1, x))
+    return out
+
+
+def _exact_pieces(knots, j):
+    """Coefficients [e, r] of t^e (t = x - j) of B-spline j + r on knot interval j, exactly
+    (interpolation at four interior points, solved in Fractions), rounded once."""
+    ts = [Fraction(r, 5) for r in (1, 2, 3, 4)]
+    out = []
+    for r in range(4):
+        rows = [[t ** e for e in range(4)] + [_exact_bspline(knots, j + r, 3, j + t)]
+                for t in ts]
+        for c in range(4):  # Gauss-Jordan on the Vandermonde system
+            piv = next(k for k in range(c, 4) if rows[k][c] != 0)
+            rows[c], rows[piv] = rows[piv], rows[c]
+            rows[c] = [e / rows[c][c] for e in rows[c]]
+            for k in range(4):
+                if k != c and rows[k][c] != 0:
+                    rows[k] = [a - rows[k][c] * b for a, b in zip(rows[k], rows[c])]
+        out.append([float(rows[e][4]) for e in range(4)])
+    return [list(c) for c in zip(*out)]
+
+
+@cache
+def piece_coefficients(intervals: int) -> np.ndarray:
+    """Polynomial pieces of the clamped cubic B-splines on ``intervals`` uniform knot
+    intervals, (intervals, 4, 4): ``[j, e, r]`` is the coefficient of t^e, t = x/h - j, of
+    B-spline j + r on interval j. Exact rationals rounded once; independent of the spacing h.
+    Used by the kernel instead of Cox-de Boor's recursion (no division)."""
+    n = int(intervals)
+    knots = [Fraction(0)] * 3 + [Fraction(k) for k in range(n + 1)] + [Fraction(n)] * 3
+    out = np.empty((n, 4, 4))
+    if n >= 7:  # intervals 3 .. n - 4 are interior: all the same uniform pieces
+        for j in (0, 1, 2, 3, n - 3, n - 2, n - 1):
+            out[j] = _exact_pieces(knots, j)
+        out[4:n - 3] = out[3]
+    else:
+        for j in range(n):
+            out[j] = _exact_pieces(knots, j)
+    out.setflags(write=False)
+    return out
+
+
+def _kernel_basis(basis: SpeedBasis):
+    v, w = basis.nodes
+    idx, val = basis.sparse_values
+    return (v, w, idx, val, basis.clamped_size, basis.h, basis.intervals,
+            piece_coefficients(basis.intervals))
+
+
+def _even(tables, d):
+    factor = sphere_area(d) * sphere_area(d - 1)
+    even = []
+    for t in tables:  # to the even bases: merge the first two indices of every axis
+        for axis in range(3):
+            t = _merge_first_two(t, axis)
+        t = t * factor
+        t.setflags(write=False)
+        even.append(t)
+    return CollisionTables(*even)
+
+
+def _joint_tables(kappa_ij: float, kappa_ji: float, basis_i: SpeedBasis, basis_j: SpeedBasis,
+                  resolution: Resolution) -> tuple[CollisionTables, CollisionTables]:
+    d = basis_i.dimension
+    if d not in (2, 3) or basis_j.dimension != d:
+        raise ValueError(f"the speed-grid tables are implemented for d = 2 and 3, got {d}")
+    same = basis_i == basis_j and kappa_ij == kappa_ji
+    raw = _speed_kernels.joint_pair_tables(
+        d, same, float(kappa_ij), float(kappa_ji), *_kernel_basis(basis_i),
+        *_kernel_basis(basis_j), *_angular_rules(d, resolution))
+    t_ij = _even(raw[:3], d)
+    return t_ij, (t_ij if same else _even(raw[3:], d))
+
+
+#: bound of the in-memory cache of collision tables (bytes; least recently used entries go
+#: first). 0 switches the cache off. :func:`clear_table_cache` empties it.
+TABLE_CACHE_BYTES = 256 * 2**20
+
+_cache: OrderedDict = OrderedDict()
+_cache_lock = threading.Lock()
+_cache_state = {"bytes": 0, "hits": 0, "misses": 0}
+
+
+def clear_table_cache() -> None:
+    """Empty the table cache (and reset its counters)."""
+    with _cache_lock:
+        _cache.clear()
+        _cache_state.update(bytes=0, hits=0, misses=0)
+
+
+def table_cache_info() -> dict:
+    """entries, bytes, hits, misses of the table cache, and its bound ``limit``."""
+    with _cache_lock:
+        return dict(entries=len(_cache), limit=TABLE_CACHE_BYTES, **_cache_state)
+
+
+def _nbytes(pair) -> int:
+    """Bytes of the arrays of a cache entry (a set of tables returned twice counts once)."""
+    return sum(t.nbytes for tables in {id(o): o for o in pair}.values()
+               for t in (tables.t0, tables.t1a, tables.t1b))
+
+
+def table_key(kappa_ij: float, kappa_ji: float, basis_i: SpeedBasis, basis_j: SpeedBasis,
+              resolution: Resolution) -> tuple:
+    """The cache key of a pair's tables in reduced units (speeds over basis_i's scale):
+    exact floats of everything the reduced tables depend on."""
+    return (basis_i.dimension, float(kappa_ij), float(kappa_ji),
+            float(basis_j.scale / basis_i.scale), float(basis_i.c_max), basis_i.intervals,
+            float(basis_j.c_max), basis_j.intervals, basis_i.outer, basis_j.outer,
+            astuple(resolution))
+
+
+def reduced_pair_tables(kappa_ij: float, kappa_ji: float, basis_i: SpeedBasis,
+                        basis_j: SpeedBasis, resolution: Resolution
+                        ) -> tuple[CollisionTables, CollisionTables]:
+    """The tables of (i, j) and (j, i) in reduced units: both bases scaled by 1/basis_i.scale
+    (species i's grid in units of its own scale, species j's at the ratio of the scales).
+    From the cache when they are there (read-only arrays, the same objects each time), else
+    computed (one kernel pass for both ordered pairs) and stored. :func:`scaled_tables`
+    gives the tables of the actual bases."""
+    key = table_key(kappa_ij, kappa_ji, basis_i, basis_j, resolution)
+    with _cache_lock:
+        hit = _cache.get(key)
+        if hit is not None:
+            _cache.move_to_end(key)
+            _cache_state["hits"] += 1
+            return hit
+        _cache_state["misses"] += 1
+    d = basis_i.dimension
+    ri = SpeedBasis(d, 1.0, basis_i.c_max, basis_i.intervals, basis_i.outer)
+    rj = SpeedBasis(d, key[3], basis_j.c_max, basis_j.intervals, basis_j.outer)
+    out = _joint_tables(kappa_ij, kappa_ji, ri, rj, resolution)
+    size = _nbytes(out)
+    limit = TABLE_CACHE_BYTES
+    with _cache_lock:
+        if size <= limit and key not in _cache:
+            _cache[key] = out
+            _cache_state["bytes"] += size
+        while _cache_state["bytes"] > limit and _cache:
+            _cache_state["bytes"] -= _nbytes(_cache.popitem(last=False)[1])
+    return out
+
+
+def scaled_tables(reduced: CollisionTables, scale: float, dimension: int,
+                  weight: float = 1.0) -> CollisionTables:
+    """``weight`` times the tables of bases ``scale`` times the reduced ones: velocities
+    scaled by lambda multiply T0 by lambda^(2d+1) and T1a, T1b by lambda^(2d+3) (the two
+    speed measures, sigma . g, and the v.v' of the vector tables). New arrays."""
+    d = dimension
+    w0 = weight * scale ** (2 * d + 1)
+    w1 = weight * scale ** (2 * d + 3)
+    return CollisionTables(w0 * reduced.t0, w1 * reduced.t1a, w1 * reduced.t1b)
+
+
+def pair_collision_tables(kappa_ij: float, kappa_ji: float, basis_i: SpeedBasis,
+                          basis_j: SpeedBasis, resolution: Resolution, weight: float = 1.0
+                          ) -> tuple[CollisionTables, CollisionTables]:
+    """The tables of J_ij and J_ji (kappa_ij = mu_ji (1 + alpha_ij), kappa_ji = mu_ij
+    (1 + alpha_ij)), times ``weight``, through the cache (:func:`reduced_pair_tables`). For
+    i = j pass the same basis twice and kappa_ij = kappa_ji: the one table set is returned
+    twice. The same values as :func:`collision_tables` of each ordered pair, to rounding."""
+    red = reduced_pair_tables(kappa_ij, kappa_ji, basis_i, basis_j, resolution)
+    d = basis_i.dimension
+    t_ij = scaled_tables(red[0], basis_i.scale, d, weight)
+    t_ji = t_ij if red[1] is red[0] else scaled_tables(red[1], basis_i.scale, d, weight)
+    return t_ij, t_ji
