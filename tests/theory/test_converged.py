@@ -124,3 +124,74 @@ def test_entry_point_arguments():
     with pytest.raises(ValueError, match="d = 2 and 3"):
         diffusion_coefficients(Mixture(4, 0.5, 2.0, 1.0, 0.9, 0.9, 0.9), order="converged")
     assert any("converged" in text for text in FLAG_MEANINGS.values())
+
+
+def _operators_of(m, cutoff=6.5):
+    """Operators of the first HCS solve of a point on a small speed range (fast)."""
+    from granmix.quadrature.brackets import nu_0, pair_geometry
+    from granmix.theory import converged as C
+    from granmix.theory.hcs import homogeneous_cooling_state
+
+    h = homogeneous_cooling_state(m)
+    geom = pair_geometry(m, float(h.temperature_ratio))
+    nu = nu_0(geom)
+    bases = C._bases(geom, geom.temperature, [cutoff, cutoff], 0)
+    ops = C._Operators(geom, bases, 0)
+    d, mass = geom.dimension, geom.mass
+    u0 = tuple(b.fit(lambda v, i=i: (mass[i] / (2 * np.pi * geom.temperature[i])) ** (d / 2)
+                     * np.exp(-mass[i] * v * v / (2 * geom.temperature[i])))
+               for i, b in enumerate(bases))
+    u, zeta, *_ = ops.solve_hcs(u0, float(h.zeta_star) * nu, geom.x, nu)
+    du, dzeta = ops.hcs_x_derivative(u, zeta, geom.x)
+    return ops.diffusion_systems(u, du, zeta, dzeta, geom.x), zeta
+
+
+@pytest.mark.parametrize("args", [
+    (3, 0.0, 5.0, 0.5, 1.0, 0.5, 0.5),  # the mu = 5 tracer: (B, C) unstable
+    (3, 0.3, 2.0, 1.5, 0.8, 0.7, 0.9),
+    (2, 1.0, 3.0, 2.0, 0.6, 0.8, 0.7),  # x_1 = 1: block triangular
+])
+def test_bc_eigenvalues_are_those_of_the_a_family_and_shifted(args):
+    """The (B, C) operator's eigenvalues are a and a - zeta/2 for the eigenvalues a of the A
+    family's (converged._stability), so one eigenvalue problem of size n decides both."""
+    from granmix.theory.converged import _stability
+
+    (M, y, a_system, gram), zeta = _operators_of(Mixture(*args))
+    n = gram.shape[0]
+    Ma, _ = a_system(np.zeros(n), np.zeros(n))
+    gram2 = np.block([[gram, np.zeros_like(gram)], [np.zeros_like(gram), gram]])
+    direct = np.linalg.eigvals(np.linalg.solve(gram2, M[:2 * n]))
+    ev = np.linalg.eigvals(np.linalg.solve(gram, Ma[:n]))
+    derived = np.concatenate([ev - 0.5 * zeta, ev])
+    scale = np.max(np.abs(direct))
+    assert max(np.min(np.abs(derived - e)) for e in direct) < 1e-10 * scale
+    assert max(np.min(np.abs(direct - e)) for e in derived) < 1e-10 * scale
+
+    def stable(values, rates):  # the test as it was, on the direct eigenvalues
+        keep = np.ones(values.size, dtype=bool)
+        for rate in rates:
+            keep[np.argmin(np.where(keep, np.abs(values - rate), np.inf))] = False
+        return bool(np.all(values[keep].real > 0))
+
+    assert _stability(Ma[:n], gram, zeta) == (stable(ev, (-0.5 * zeta,)),
+                                               stable(direct, (-0.5 * zeta, -zeta)))
+    if args[2] == 5.0:
+        assert not stable(direct, (-0.5 * zeta, -zeta))
+
+
+def test_a_point_solved_again_uses_the_cached_tables_and_gives_the_same_numbers():
+    from granmix.quadrature import speed_grid
+
+    speed_grid.clear_table_cache()
+    m = Mixture(3, 0.0, 1.0, 1.0, 0.5, 0.5, 0.5)  # self-diffusion: one table set per solve
+    a = solve_point(m)
+    cold = speed_grid.table_cache_info()
+    assert cold["misses"] == 2  # two speed ranges, T_11 = T_12 = T_21 = T_22 each
+    b = solve_point(m)
+    warm = speed_grid.table_cache_info()
+    assert warm["misses"] == cold["misses"] and warm["hits"] == cold["hits"] + 2
+    for k in ("D_star", "D_p_star", "D_prime_star", "thermal_diffusion_factor", "zeta",
+              "gamma", "a2", "flags", "cutoff", "cutoff_change"):
+        assert getattr(a, k) == getattr(b, k) or (np.isnan(getattr(a, k))
+                                                  and np.isnan(getattr(b, k)))
+    assert a.flags == 0 and a.cutoff_change <= 1e-5

@@ -32,8 +32,9 @@ from . import _speed_kernels
 from .engine import sphere_area
 
 __all__ = ["Resolution", "SpeedBasis", "CollisionTables", "collision_tables",
-           "pair_collision_tables", "reduced_pair_tables", "scaled_tables", "table_key",
-           "piece_coefficients", "TABLE_CACHE_BYTES", "clear_table_cache", "table_cache_info"]
+           "pair_collision_tables", "reduced_pair_tables", "cached_tables", "scaled_tables",
+           "table_key", "piece_coefficients", "TABLE_CACHE_BYTES", "clear_table_cache",
+           "table_cache_info"]
 
 
 @dataclass(frozen=True)
@@ -344,6 +345,16 @@ def table_key(kappa_ij: float, kappa_ji: float, basis_i: SpeedBasis, basis_j: Sp
             astuple(resolution))
 
 
+def cached_tables(key: tuple) -> tuple[CollisionTables, CollisionTables] | None:
+    """The cache entry of ``key`` (:func:`table_key`; counted as a hit), or None."""
+    with _cache_lock:
+        hit = _cache.get(key)
+        if hit is not None:
+            _cache.move_to_end(key)
+            _cache_state["hits"] += 1
+        return hit
+
+
 def reduced_pair_tables(kappa_ij: float, kappa_ji: float, basis_i: SpeedBasis,
                         basis_j: SpeedBasis, resolution: Resolution
                         ) -> tuple[CollisionTables, CollisionTables]:
@@ -353,12 +364,10 @@ def reduced_pair_tables(kappa_ij: float, kappa_ji: float, basis_i: SpeedBasis,
     computed (one kernel pass for both ordered pairs) and stored. :func:`scaled_tables`
     gives the tables of the actual bases."""
     key = table_key(kappa_ij, kappa_ji, basis_i, basis_j, resolution)
+    hit = cached_tables(key)
+    if hit is not None:
+        return hit
     with _cache_lock:
-        hit = _cache.get(key)
-        if hit is not None:
-            _cache.move_to_end(key)
-            _cache_state["hits"] += 1
-            return hit
         _cache_state["misses"] += 1
     d = basis_i.dimension
     ri = SpeedBasis(d, 1.0, basis_i.c_max, basis_i.intervals, basis_i.outer)

@@ -52,7 +52,14 @@ import numpy as np
 from ..mixture import Mixture, hemisphere_factor
 from ..quadrature.brackets import nu_0, pair_geometry
 from ..quadrature.engine import sphere_area
-from ..quadrature.speed_grid import Resolution, SpeedBasis, collision_tables
+from ..quadrature.speed_grid import (
+    Resolution,
+    SpeedBasis,
+    cached_tables,
+    reduced_pair_tables,
+    scaled_tables,
+    table_key,
+)
 from ..resources import check_memory
 from .diffusion import DiffusionCoefficients
 from .hcs import HomogeneousCoolingState, homogeneous_cooling_state
@@ -168,19 +175,37 @@ class _Operators:
         self.geom = geom
         self.bases = bases
         res = Resolution.level(level)
-        pairs = [(i, j) for i in (0, 1) for j in (0, 1)]
+        kappa = {(i, j): geom.mass[j] / (geom.mass[i] + geom.mass[j]) * (1 + geom.alpha[(i, j)])
+                 for i in (0, 1) for j in (0, 1)}
+        # one kernel pass per unordered pair gives both ordered pairs' tables, in reduced units
+        # (speeds over species i's scale) and through the table cache; pairs with the same
+        # reduced tables (self-diffusion: all three) are computed once
+        pairs = [(0, 0), (0, 1), (1, 1)]
+        keys = {pair: table_key(kappa[pair], kappa[pair[::-1]], bases[pair[0]], bases[pair[1]],
+                                res) for pair in pairs}
+        requests = {}
+        for (i, j), key in keys.items():
+            requests.setdefault(key, (kappa[i, j], kappa[j, i], bases[i], bases[j], res))
 
-        def table(pair):
-            i, j = pair
-            kappa = geom.mass[j] / (geom.mass[i] + geom.mass[j]) * (1 + geom.alpha[(i, j)])
-            return collision_tables(kappa, bases[i], bases[j], res)
+        reduced = {key: cached_tables(key) for key in requests}
+        missing = [key for key, hit in reduced.items() if hit is None]
 
-        with ThreadPoolExecutor(_threads()) as pool:  # the kernel releases the GIL
-            done = list(pool.map(table, pairs))
+        def table(key):
+            return reduced_pair_tables(*requests[key])
+
+        if len(missing) == 1:
+            reduced[missing[0]] = table(missing[0])
+        elif missing:
+            with ThreadPoolExecutor(min(_threads(), len(missing))) as pool:  # no GIL held
+                reduced.update(zip(missing, pool.map(table, missing)))
         self.tables = {}
-        for (i, j), t in zip(pairs, done):
-            w = geom.sigma[(i, j)] ** (d - 1)
-            self.tables[i, j] = (w * t.t0, w * t.t1a, w * t.t1b)
+        for (i, j) in pairs:
+            red = reduced[keys[i, j]]
+            for a, b, t in ((i, j, red[0]), (j, i, red[1])):
+                if (a, b) not in self.tables:
+                    w = geom.sigma[(a, b)] ** (d - 1)
+                    s = scaled_tables(t, bases[i].scale, d, w)
+                    self.tables[a, b] = (s.t0, s.t1a, s.t1b)
         self.one = []
         for b in bases:
             v, wv = b.nodes
@@ -355,10 +380,24 @@ def _lstsq(M, y):
     return z, float(np.max(np.abs((M @ z - y) / rs))) / scale
 
 
-def _stable(op, gram, momentum_rates) -> bool:
-    """All eigenvalues of gram^{-1} op have a positive real part, except the momentum modes
+def _stability(op_a, gram, zeta) -> tuple[bool, bool]:
+    """Stability of the A and of the (B, C) families from the eigenvalues a of gram^{-1} op_a.
+
+    The (B, C) operator gram2^{-1} M needs no eigenvalues of its own. Its collision blocks
+    (scaled by x_i) are similar to the A family's (diag(x_i) conjugation; block triangular,
+    with the same diagonal blocks, at x_i = 0), its cooling terms differ from A's by
+    (e_F - e_A) zeta gram, and the couplings are -zeta gram and (zeta/2) gram. So
+    gram2^{-1} M = [[A - zeta, -zeta], [zeta/2, A + zeta/2]] in blocks that commute with
+    A = gram^{-1} op_a, and its eigenvalues are the roots lambda of
+    (a - zeta - lambda)(a + zeta/2 - lambda) + zeta^2/2 = 0: lambda = a and a - zeta/2."""
+    ev = np.linalg.eigvals(np.linalg.solve(gram, op_a))
+    return (_stable(ev, (-0.5 * zeta,)),
+            _stable(np.concatenate([ev - 0.5 * zeta, ev]), (-0.5 * zeta, -zeta)))
+
+
+def _stable(ev, momentum_rates) -> bool:
+    """All eigenvalues ``ev`` have a positive real part, except the momentum modes
     (eigenvalues near ``momentum_rates``), which the constraint j_1 = -j_2 removes."""
-    ev = np.linalg.eigvals(np.linalg.solve(gram, op))
     keep = np.ones(ev.size, dtype=bool)
     for rate in momentum_rates:
         k = np.argmin(np.where(keep, np.abs(ev - rate), np.inf))
@@ -421,6 +460,12 @@ def solve_point(mixture: Mixture, level: int = DEFAULT_LEVEL) -> ConvergedPoint:
 
 
 def _solve_on_grid(geom, nu, gamma_m, zeta_m, cutoffs, level) -> ConvergedPoint:
+    """One solve on the speed ranges ``cutoffs``, Newton's method started from the Maxwellian
+    HCS on every range. Starting a wider range from the narrower range's solution (fitted)
+    was measured and left out: it saves 2-5 ms of a cached point (2 Newton steps), but D* of
+    the mu = 5 tracer of Fig. 3 then moves by 2-3e-9 relative, beyond the 4-6e-10 that
+    rounding-level changes of the tables give (presumably coefficients that Newton's lstsq
+    steps hardly move keep their starting values)."""
     d = geom.dimension
     x, m = geom.x, geom.mass
     bases = _bases(geom, gamma_m, cutoffs, level)
@@ -444,9 +489,7 @@ def _solve_on_grid(geom, nu, gamma_m, zeta_m, cutoffs, level) -> ConvergedPoint:
     za, res_a = _lstsq(Ma, ya)
     # stability of the normal solution (the Sonine tests' counterpart): the operators of
     # the families without their momentum modes, eigenvalues (e_F - (d+1)/2) zeta
-    gram2 = np.block([[gram, np.zeros_like(gram)], [np.zeros_like(gram), gram]])
-    stable_bc = _stable(M[:2 * n], gram2, (-0.5 * zeta, -zeta))
-    stable_a = _stable(Ma[:n], gram, (-0.5 * zeta,))
+    stable_a, stable_bc = _stability(Ma[:n], gram, zeta)
     x1, x2 = x
     if not stable_bc:
         flags |= FLAG_UNSTABLE
