@@ -24,9 +24,9 @@ to one thread here (``OPENBLAS_NUM_THREADS`` etc. = 1 unless set): on a loaded m
 threads make the small dense solves 10-100 times slower.
 
 Measured on the shared 2-core VM (docs/converged.md, section Speed, has the output): with
-cached tables a point takes 21-64 ms of CPU (the mu = 5 tracer, with the widest speed ranges,
-64 ms), so the goal is not met, though most points are within 2x of it; a new point takes
-0.7-6 s, 93-99 % of it waiting for the table kernel, 35-300 times the goal. The cache repeats
+cached tables most points take 20-37 ms of CPU, the mu = 5 tracer (the widest speed ranges)
+64-107 ms, so the goal is not met, though most points are within 2x of it. A new point takes
+0.7-6 s, 91-98 % of it waiting for the table kernel, 35-300 times the goal. The cache repeats
 only exactly equal tables (like-species tables at the same alpha_ii and speed range,
 self-diffusion), so a phase diagram of new points is still far from the goal.
 

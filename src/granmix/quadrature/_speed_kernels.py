@@ -168,7 +168,7 @@ def pair_tables(d, kappa, v1, w1, idx1, val1, n_basis_1, v2, w2, idx2, val2, n_b
     return t0, t1a, t1b
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", fastmath={"contract"})
 def _cubic_pieces(x, inv_h, n_int, coef, out):
     """As :func:`_cubic_basis`, from the polynomial pieces of the B-splines: ``coef[j, e, r]``
     is the coefficient of t^e (t = x/h - j) of B-spline j + r on knot interval j
@@ -183,7 +183,9 @@ def _cubic_pieces(x, inv_h, n_int, coef, out):
     return j
 
 
-@njit(cache=True, nogil=True)
+#: fastmath "contract" only: multiply-adds may be fused (rounding-level changes, measured
+#: 5e-16 of a table's maximum; the kernel is about 30 % faster). No reassociation.
+@njit(cache=True, nogil=True, fastmath={"contract"})
 def joint_pair_tables(d, same, kappa_1, kappa_2,
                       v1, w1, idx1, val1, n_basis_1, h1, n_int_1, coef_1,
                       v2, w2, idx2, val2, n_basis_2, h2, n_int_2, coef_2,
