@@ -110,13 +110,14 @@ def fig17(data):
                 ok = np.isfinite(z)
                 k = int(np.nanargmax(np.abs(z)))
                 small = int(np.sum(np.abs(z[ok]) < (1.0 if pct else 0.01)))
+                undefined = int(np.sum(~np.isfinite(conv["D_star" if pct else "Lambda"])))
                 rows.append((name, approx, col, f"{z[k]:+.2f}{'%' if pct else ''} at "
                              f"m_1/m_2 = {cur['mass_ratio'][k]:.3g}, alpha = "
                              f"{cur['alpha'][k]:.2f}",
-                             f"{small} of {int(ok.sum())}", str(int(np.sum(conv['flags'] != 0)))))
+                             f"{small} of {int(ok.sum())}", str(undefined)))
     print("Fig. 17, error of the Sonine approximations against the converged solution:")
     _table(("system", "approximation", "quantity", "largest error",
-            "cells within 1 % (D) / 0.01 (Lambda)", "flagged cells (converged)"), rows)
+            "cells within 1 % (D) / 0.01 (Lambda)", "cells undefined (converged)"), rows)
 
 
 def main() -> None:

@@ -83,7 +83,8 @@ def test_shipped_points_match_the_solver(fresh):
                 if shipped[key][f] is None:
                     assert new[f] is None, f
                 else:
-                    assert new[f] == pytest.approx(shipped[key][f], rel=1e-9, abs=1e-12), f
+                    # abs: Lambda of identical species is zero to rounding (1e-12)
+                    assert new[f] == pytest.approx(shipped[key][f], rel=1e-9, abs=1e-10), f
     finally:
         cp.use_shipped_converged(True)
 

@@ -4,7 +4,7 @@ Boundaries Lambda = 0 from :func:`granmix.segregation_diagram.phase_diagram` (ve
 marching squares). The converged boundary (issue 13) is located by Brent's method in
 m_1/m_2 at a few sigma_1/sigma_2 (:func:`boundary_mass_ratio`), starting from the
 second Sonine boundary located the same way, so the shift between them is measured at equal
-sigma_1/sigma_2 (1, 2.5, 4, 5).
+sigma_1/sigma_2 (1, 1.5, 2, 2.5, 3, 4, 5).
 
 Fig. 14: alpha = 0.8, x_1 = 0.1 (a) and 0.5 (b), first (dashed) and second (solid) Sonine.
 Fig. 15: x_1 = 0.7, alpha = 0.9, 0.7, 0.5, second Sonine. BNE (Lambda > 0) lies above each
@@ -54,14 +54,19 @@ def boundary_mass_ratio(order, mole_fraction: float, alpha: float, diameter_rati
                         near: float, cache=None) -> float:
     """m_1/m_2 where Lambda (d = 3, common alpha) changes sign at ``diameter_ratio``, nearest
     to ``near``: Brent in log(m_1/m_2) (relative tolerance 10^-3) in a bracket [near/1.25,
-    near*1.25], widened by 1.25 up to 4 times until Lambda changes sign; NaN if it never does
+    near*1.25], widened by 1.25 up to 8 times (to a factor 6 either side) until Lambda changes
+    sign; NaN if it never does
     or Lambda is undefined (flagged) at an end. ``order``: 1, 2 or "converged" (through
-    :func:`granmix.figures.converged_points.converged_values`)."""
-    def f(t):
-        return _lambda(order, mole_fraction, alpha, diameter_ratio, float(np.exp(t)), cache)
+    :func:`granmix.figures.converged_points.converged_values`). Lambda is evaluated at
+    log(m_1/m_2) rounded to 10^-6, far below the tolerance: the points Brent asks for then
+    do not move when the solver's values change by rounding (1e-10), so the stored
+    converged values stay the ones a later run asks for."""
+    def f(t):  # evaluated on a grid of 1e-6 in log(m_1/m_2): see the docstring
+        return _lambda(order, mole_fraction, alpha, diameter_ratio,
+                       float(np.exp(round(t, 6))), cache)
 
-    t0, w = float(np.log(near)), float(np.log(1.25))
-    for k in range(1, 5):
+    t0, w = round(float(np.log(near)), 6), float(np.log(1.25))
+    for k in range(1, 9):
         lo, hi = t0 - k * w, t0 + k * w
         f_lo, f_hi = f(lo), f(hi)
         if not (np.isfinite(f_lo) and np.isfinite(f_hi)):
@@ -73,7 +78,7 @@ def boundary_mass_ratio(order, mole_fraction: float, alpha: float, diameter_rati
 
 def converged_diameter_ratios(quick: bool) -> np.ndarray:
     """Where the converged boundaries of Figs. 14-15 are located (a root takes ~8 points)."""
-    return np.array([4.0]) if quick else np.array([1.0, 2.5, 4.0, 5.0])
+    return np.array([4.0]) if quick else np.array([1.0, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0])
 
 
 def _boundary_pair(x1, alpha, omegas, start, cache):
@@ -128,7 +133,6 @@ def compute(quick: bool, dsmc_cache=None, **_) -> dict:
 
 def _sonine_boundaries(quick: bool, data: dict) -> dict:
     res = 160 if quick else 400
-    data: dict = {}
     a = FIG14["alpha"]
     for x1 in FIG14["mole_fractions"]:
         diag = phase_diagram(mole_fraction=x1, alpha_11=a, alpha_22=a, alpha_12=a,
@@ -317,12 +321,12 @@ FIGURES = [
                "Boundary Lambda = 0 between the Brazil-nut (above) and reverse Brazil-nut "
                "(below) regimes of hard spheres with alpha = 0.8, for x_1 = 0.1 (a) and 0.5 (b); "
                "dashed first Sonine (m_1/m_2 = T_1/T_2, eq. 6.6), solid second Sonine; dash-dot "
-               "with circles, granmix's converged solution at sigma_1/sigma_2 = 1, 2.5, 4, 5 "
+               "with circles, granmix's converged solution at sigma_1/sigma_2 = 1, 1.5, ..., 5 "
                "(beyond the paper).",
                "phase", plot_fig14, _h14),
     FigureSpec("fig15_phase_x07", 15, "BNE/RBNE phase diagram at x_1 = 0.7",
                "Second Sonine boundary Lambda = 0 for hard spheres with x_1 = 0.7 and common "
                "alpha = 0.9, 0.7, 0.5; BNE above each curve. Dissipation raises the boundary, "
                "strongly at alpha = 0.5. Dash-dot with circles: granmix's converged solution at "
-               "sigma_1/sigma_2 = 1, 2.5, 4, 5 (beyond the paper).", "phase", plot_fig15, _h15),
+               "sigma_1/sigma_2 = 1, 1.5, ..., 5 (beyond the paper).", "phase", plot_fig15, _h15),
 ]

@@ -93,9 +93,10 @@ def critical_mole_fraction_converged(case: str, cache=None) -> float:
         return 0.5
     a11, a22, a12 = RESTITUTION_CASES[case]
 
-    def lam(x):
-        return float(converged_values(Mixture(3, x, 1.0, 1.0, a11, a22, a12), cache)["Lambda"])
-    x2 = critical_mole_fraction(case, 2)
+    def lam(x):  # x_1 rounded to 1e-6 (see granmix.figures.phase.boundary_mass_ratio)
+        return float(converged_values(Mixture(3, round(x, 6), 1.0, 1.0, a11, a22, a12),
+                                      cache)["Lambda"])
+    x2 = round(critical_mole_fraction(case, 2), 6)
     return brentq(lam, x2 - 0.05, x2 + 0.05, xtol=1e-4)
 
 
@@ -104,9 +105,9 @@ def converged_abscissae(quick: bool) -> dict[str, np.ndarray]:
     if quick:
         return {"omega": np.array([2.0, 4.0]), "x_1": np.array([0.2, 0.8]),
                 "alpha": np.array([0.5, 1.0])}
-    return {"omega": np.array([1.0, 2.0, 3.0, 4.0, 5.0]),
+    return {"omega": np.array([1.0, 1.25, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0]),
             "x_1": np.round(np.linspace(0.0, 1.0, 6), 2),
-            "alpha": np.array([0.4, 0.5, 0.6, 0.8, 1.0])}
+            "alpha": np.round(np.linspace(0.4, 1.0, 7), 2)}
 
 
 def compute_converged(quick: bool, cache=None, data: dict | None = None) -> dict:
@@ -183,7 +184,7 @@ def plot_fig11(data, ax=None):
     a.set_title(r"$d=3$, $m_1=m_2$, $\sigma_1=\sigma_2$")
     leg = a.legend(loc="upper center", fontsize=6.5)
     a.add_artist(leg)
-    style.approximation_legend(a, ("first", "second", "converged"), loc="lower left")
+    style.approximation_legend(a, ("first", "second", "converged"), loc="lower right")
     return fig
 
 
