@@ -101,17 +101,12 @@ def compute_converged(quick: bool, cache=None, data: dict | None = None) -> dict
         data = {}
         _sonine_boundaries(quick, data)
     om = converged_diameter_ratios(quick)
-    a = FIG14["alpha"]
-    for x1 in FIG14["mole_fractions"]:
-        start = _sorted_piece(data, f"fig14, x1={x1:g}, second Sonine")
+    curves = [(f"fig14, x1={x1:g}", x1, FIG14["alpha"]) for x1 in FIG14["mole_fractions"]]
+    curves += [(f"fig15, alpha={a:g}", FIG15["mole_fraction"], a) for a in FIG15["alphas"]]
+    for key, x1, a in curves:
+        start = _sorted_piece(data, f"{key}, second Sonine")
         m2, mc = _boundary_pair(x1, a, om, start, cache)
-        put_curve(data, f"fig14, x1={x1:g}, converged", diameter_ratio=om, mass_ratio=mc,
-                  second_sonine_mass_ratio=m2)
-    x1 = FIG15["mole_fraction"]
-    for a in FIG15["alphas"]:
-        start = _sorted_piece(data, f"fig15, alpha={a:g}, second Sonine")
-        m2, mc = _boundary_pair(x1, a, om, start, cache)
-        put_curve(data, f"fig15, alpha={a:g}, converged", diameter_ratio=om, mass_ratio=mc,
+        put_curve(data, f"{key}, converged", diameter_ratio=om, mass_ratio=mc,
                   second_sonine_mass_ratio=m2)
     return data
 
