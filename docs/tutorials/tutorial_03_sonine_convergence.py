@@ -13,10 +13,12 @@ and around the HCS distributions with their fourth cumulants.
 # ---------------------
 # :func:`granmix.convergence.convergence_table` evaluates one mixture point at the orders
 # asked for; N = 1, 2 come from the closed forms, N ≥ 3 from the order-N Galerkin system.
+import warnings
+
 import matplotlib.pyplot as plt
 import numpy as np
 
-from granmix import Mixture
+from granmix import Mixture, diffusion_coefficients
 from granmix.convergence import convergence_table
 
 orders = np.arange(1, 7)
@@ -67,6 +69,33 @@ ax.set_ylabel("value / first Sonine value")
 ax.legend()
 ax.grid(alpha=0.3)
 print("flags per order:", t.flags.tolist())
+
+# %%
+# Where the series diverges: the converged solution
+# --------------------------------------------------
+# At strong dissipation and disparate sizes the orders do not converge at all. For the
+# equimolar mixture of Fig. 13 with σ₁/σ₂ = 5, m₁/m₂ = 2 and α = 0.5, Λ alternates in sign
+# with growing amplitude; the second Sonine value (the paper's) is negative, a reverse
+# Brazil-nut effect. The converged solution (``order="converged"``, docs/converged.md), which
+# solves the same equations on a speed grid whose answer converges with its resolution,
+# gives a clearly positive Λ: the sign change of Fig. 13 is an artefact of the truncation
+# (docs/figures.md, "What the converged solution changes"). It takes a few seconds.
+fig13 = Mixture.create(3, 0.5, 2.0, 5.0, alpha=0.5)
+with warnings.catch_warnings():
+    warnings.simplefilter("ignore", RuntimeWarning)  # orders >= 5 are flagged (unstable)
+    t = convergence_table(fig13, np.arange(1, 5))
+    converged = float(diffusion_coefficients(fig13, order="converged").Lambda)
+print("Lambda[N], N = 1..4:", np.round(t.thermal_diffusion_factor, 4).tolist())
+print(f"converged Lambda: {converged:.4f}")
+fig, ax = plt.subplots(figsize=(6, 3.8), layout="constrained")
+ax.plot(t.orders, t.thermal_diffusion_factor, "o-", label="Sonine order $N$")
+ax.axhline(converged, color="k", lw=1.2, ls="-.", label="converged")
+ax.axhline(0, color="0.6", lw=0.6)
+ax.set_xlabel("Sonine order $N$")
+ax.set_ylabel(r"$\Lambda$")
+ax.set_title(r"$x_1 = 0.5$, $m_1/m_2 = 2$, $\sigma_1/\sigma_2 = 5$, $\alpha = 0.5$", fontsize=10)
+ax.legend()
+ax.grid(alpha=0.3)
 
 # %%
 # The same table from the command line::
