@@ -6,6 +6,7 @@ Layout of ``out_dir``::
     figNN_name.png, figNN_name.pdf   each figure
     data/figNN_name/<curve>.csv      every curve of the figure (one CSV per curve)
     cache/dsmc/*.json                finished DSMC points (see granmix.figures.dsmc_points)
+    cache/converged.json             converged values solved in this run (converged_points)
     timings.json                     wall time of each computation
 
 Figures of one group share one ``compute`` call.
