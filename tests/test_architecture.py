@@ -36,7 +36,11 @@ LAYERS = {
 
 #: internal modules that named files outside their package may import, private names
 #: included (the module's docstring says so)
-INTERNAL_MODULES = {"granmix.dsmc._kernels": {"benchmarks/dsmc.py"}}
+INTERNAL_MODULES = {"granmix.dsmc._kernels": {"benchmarks/dsmc.py"},
+                    # the converged benchmark times the table passes, the solves and the
+                    # operator set-up of a point by wrapping them
+                    "granmix.quadrature.speed_grid": {"benchmarks/converged.py"},
+                    "granmix.theory.converged": {"benchmarks/converged.py"}}
 
 
 def _module_name(path: Path) -> str:

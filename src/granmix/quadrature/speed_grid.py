@@ -14,6 +14,9 @@ operator acting on a vector perturbation of particle 1 or of particle 2), by pro
 quadrature of the pre-collision pair (speeds v_1, v_2, their relative angle) and of the
 impact direction. Every quadrature is refined together with the knots
 (:class:`Resolution`), so that "doubling the resolution" refines everything at once.
+
+``benchmarks/converged.py`` wraps the private ``_joint_tables`` to time the kernel's share of
+a point (tests/test_architecture.py allows it).
 """
 
 from __future__ import annotations

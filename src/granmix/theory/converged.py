@@ -38,6 +38,10 @@ flagged :data:`~granmix.theory.sonine.FLAG_NOT_CONVERGED` and its coefficients a
 heavy, hot tracer needs it: its Chapman-Enskog solution decays much more slowly than its
 loss rate suggests (collisions with light particles change its velocity little), and a
 range of 7 thermal speeds puts D* of the mu = 5 tracer of Fig. 3 4 % too high.
+
+``benchmarks/converged.py`` wraps the private ``_solve_on_grid`` and ``_Operators`` to count
+the speed ranges tried and time the set-up of each solve (tests/test_architecture.py allows
+it).
 """
 
 from __future__ import annotations
