@@ -118,7 +118,7 @@ def _solve(point: Mixture, level: int) -> dict:
     vals = {"D_star": r.D_star, "D_p_star": r.D_p_star, "D_prime_star": r.D_prime_star,
             "Lambda": r.Lambda, "temperature_ratio": h.temperature_ratio,
             "zeta_star": h.zeta_star, "a2_1": h.a2_1, "a2_2": h.a2_2, "flags": r.flags}
-    out = {}
+    out: dict[str, float | int | str | None] = {}
     for k, v in vals.items():
         x = float(np.asarray(v))
         out[k] = x if np.isfinite(x) else None
@@ -145,18 +145,18 @@ def converged_values(mixture: Mixture, cache: Path | None = None, level: int | N
     run_file = None if cache is None else Path(cache) / "converged.json"
     stores = ([_read_store(SHIPPED_FILE)] if _use_shipped else []) + (
         [_read_store(run_file)] if run_file is not None else [])
-    records = []
+    records: list[dict] = []
     todo = []
     for k in range(flat.size):
         params = _params(flat[k])
         key = point_key(params, level)
         requested.add(key)
-        rec = _memory.get(key)
+        found = _memory.get(key)
         for store in stores:
-            if rec is None:
-                rec = store.get(key)
-        records.append(rec)
-        if rec is None:
+            if found is None:
+                found = store.get(key)
+        records.append({} if found is None else found)
+        if found is None:
             todo.append((k, key, params))
     for n, (k, key, params) in enumerate(todo):
         rec = {**params, "level": level, **_solve(flat[k], level)}
@@ -168,9 +168,8 @@ def converged_values(mixture: Mixture, cache: Path | None = None, level: int | N
             progress(n + 1, len(todo))
     for k, rec in enumerate(records):
         _memory[point_key(_params(flat[k]), level)] = rec
-    out = {}
+    out: dict[str, np.ndarray] = {}
     for f in FIELDS:
-        col = np.array([np.nan if r[f] is None else r[f] for r in records], dtype=float)
-        out[f] = col.reshape(shape)
-    out["flags"] = out["flags"].astype(np.int64)
+        col = np.array([np.nan if r[f] is None else float(r[f]) for r in records], dtype=float)
+        out[f] = col.reshape(shape) if f != "flags" else col.reshape(shape).astype(np.int64)
     return out
