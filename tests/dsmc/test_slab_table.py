@@ -1,0 +1,53 @@
+"""tools/slab_table.py (the markdown rows of docs/segregation_dsmc.md from slab run folders):
+a row carries the run's numbers and the theory at the bulk x_1, in the column order of its
+format (a synthetic result.json, no simulation)."""
+
+import importlib.util
+import json
+from pathlib import Path
+
+import pytest
+
+from granmix import Mixture, diffusion_coefficients
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def _tool():
+    spec = importlib.util.spec_from_file_location("slab_table", ROOT / "tools" / "slab_table.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def _summary(x1=0.2):
+    mix = {"dimension": 3, "mole_fraction": 0.2, "mass_ratio": 2.0, "diameter_ratio": 1.0,
+           "alpha_11": 0.9, "alpha_22": 0.9, "alpha_12": 0.9}
+    return {
+        "config": {"mixture": mix, "wall_temperatures": [2.0, 1.0], "height": 20.0,
+                   "particles": 40000, "seed": 61, "thermostat_temperature": 1.5,
+                   "resolved": {"time_step": 0.0869, "cell_width": 0.172}},
+        "thermal_diffusion_factor": {"value": 0.2206, "error": 0.0384, "factor": 1.44,
+                                     "lag1_correlation": 0.2},
+        "mole_fraction_bulk": x1, "temperature_range_bulk": [1.311, 1.681],
+        "window": {"z": [3.8, 17.7], "bins": 27, "rule": "3 local mean free paths ..."},
+        "knudsen": {"temperature_max": 0.0194, "mole_fraction_max": 0.0043},
+        "status": "steady", "run_length": {"collisions_per_particle": 3396.0},
+        "wall_time_s_this_invocation": 218.0,
+    }
+
+
+@pytest.mark.parametrize("fmt", ["granular", "elastic"])
+def test_a_row_has_the_runs_numbers_and_the_theory_at_the_bulk_mole_fraction(tmp_path, fmt):
+    tool = _tool()
+    summary = _summary()
+    (tmp_path / "result.json").write_text(json.dumps(summary))
+    row = tool.cells(tmp_path, summary, converged=False)
+    assert set(tool.FORMATS[fmt]) <= set(row)
+    lam6 = float(diffusion_coefficients(Mixture.create(3, 0.2, 2.0, 1.0, alpha=0.9), 6).Lambda)
+    assert row["Λ[6]"] == f"{lam6:.3f}"
+    assert row["Λ DSMC (error factor)"] == "**0.221 ± 0.038** (×1.44)"
+    assert row["(Λ − Λ_conv)/err"] == f"{(0.2206 - lam6) / 0.0384:+.1f}"  # from Lambda[6]
+    assert row["Λ converged"] == "—"
+    assert row["walls"] == "2/1" and row["thermostat"] == "1.5" and row["seed"] == "61"
+    assert row["wall time"] == "218 s"
