@@ -103,11 +103,14 @@ def available_memory() -> int | None:
     return min(values) if values else None
 
 
-def set_memory_budget(size: str | int | float | None) -> None:
+def set_memory_budget(size: str | int | float | None) -> int | None:
     """Set the budget of :func:`check_memory` (a size, see :func:`parse_size`); None: back to
-    the available memory (or ``GRANMIX_MAX_MEMORY``)."""
+    the available memory (or ``GRANMIX_MAX_MEMORY``). Returns the previous setting (bytes or
+    None), which can be passed back to restore it."""
     global _budget
+    previous = _budget
     _budget = None if size is None else parse_size(size)
+    return previous
 
 
 def memory_budget() -> tuple[int | None, str]:

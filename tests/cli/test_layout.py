@@ -216,3 +216,16 @@ def test_write_phase_diagram_is_what_the_command_writes(tmp_path, capsys):
                                       points=[(3.0, 0.7)])
     assert image.read_bytes()[:4] == b"\x89PNG"
     assert data.read_text() == png.with_suffix(".csv").read_text()
+
+
+def test_max_memory_holds_for_its_command_only():
+    # an in-process call (CliRunner, a notebook) must not leave its --max-memory behind: the
+    # budget before the call is restored when the command ends, and it was 10M during it
+    from granmix import resources
+
+    before = resources.memory_budget()[1]  # where the budget comes from
+    res = CliRunner().invoke(cli, ["coefficients", "--max-memory", "10M", "--order", "6",
+                                   "--alpha", "0.5"])
+    # refused: the order-6 tables need ~63 MB (``cli`` is the bare group: no error handler)
+    assert res.exit_code != 0 and "10 MB" in str(res.exception)
+    assert resources.memory_budget()[1] == before != "--max-memory"

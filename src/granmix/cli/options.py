@@ -151,12 +151,15 @@ def reference_keyword(value: str) -> str:
 
 
 def _set_memory_budget(ctx, param, value):
+    """Set the budget for this command only: the previous one is restored when the command's
+    context closes (an in-process call, e.g. click's CliRunner, leaves no budget behind)."""
     from ..resources import set_memory_budget
 
     try:
-        set_memory_budget(value)  # None (not given): the available memory
+        previous = set_memory_budget(value)  # None (not given): the available memory
     except ParameterError as exc:
         raise click.BadParameter(str(exc).replace("max_memory must", "must")) from None
+    ctx.call_on_close(lambda: set_memory_budget(previous))
     return value
 
 
