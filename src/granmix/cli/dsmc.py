@@ -412,8 +412,8 @@ def _print_segregation(summary: dict) -> None:
         table.add_row("error widened for block correlation",
                       f"x{lam['factor']:.3g} (lag-1 {lam['lag1_correlation_corrected']:.2f})")
     for key, name in (("first_sonine", "Lambda[1]"), ("second_sonine", "Lambda[2]"),
-                      (f"order_{th.get('converged_order')}",
-                       f"Lambda[{th.get('converged_order')}] (converged)")):
+                      (f"order_{th.get('sonine_order')}", f"Lambda[{th.get('sonine_order')}]"),
+                      ("converged", "Lambda (converged solution)")):
         if key in th:
             table.add_row(name, _fmt(th[key]))
     table.add_row("regime", summary["regime"])

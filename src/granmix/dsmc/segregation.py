@@ -45,15 +45,16 @@ from .slab import SLAB_KERNEL_VERSION, SlabConfig, SlabResult, run_slab
 
 __all__ = ["profiles", "fit_lambda", "bulk_window", "knudsen", "steady_state", "summarize",
            "run_segregation", "profile_rows", "KNUDSEN_LAYER", "KNUDSEN_MAX",
-           "CONVERGED_ORDER", "PROFILE_FIELDS", "ESTIMATOR", "correlation_factor",
+           "SONINE_ORDER", "PROFILE_FIELDS", "ESTIMATOR", "correlation_factor",
            "CORRELATION_CLIP"]
 
 #: mean free paths (local, at each wall) left out of the fit window on each side
 KNUDSEN_LAYER = 3.0
 #: largest local Knudsen number along the window for a Navier-Stokes state
 KNUDSEN_MAX = 0.1
-#: the order of the Sonine expansion quoted as the converged value (docs/theory.md)
-CONVERGED_ORDER = 6
+#: the highest Sonine order quoted next to the converged solution (docs/theory.md); the
+#: DSMC is compared with the converged solution (docs/converged.md)
+SONINE_ORDER = 6
 #: fewest bins in a fit window
 MIN_WINDOW_BINS = 4
 ESTIMATOR = ("least-squares slope of ln(n1/n2) against ln T over the bins of the bulk "
@@ -310,8 +311,10 @@ def steady_state(result: SlabResult, config: SlabConfig) -> dict:
 
 
 def _theory(mixture: Mixture, x1: float, x1_range) -> dict:
-    """Lambda of the theory at the bulk mole fraction (orders 1, 2 and CONVERGED_ORDER, the
-    paper's Maxwellian reference) and, for the converged order, over the window's x_1 range."""
+    """Lambda of the theory at the bulk mole fraction: first and second Sonine, order
+    SONINE_ORDER (the paper's Maxwellian reference) and the converged solution
+    (``order="converged"``, docs/converged.md), which the DSMC is compared with; the
+    converged Lambda also at the ends of the window's x_1 range. NaN where undefined."""
     def lam(x, order):
         m = Mixture.create(int(mixture.dimension), x, float(mixture.mass_ratio),
                            float(mixture.diameter_ratio), alpha_11=float(mixture.alpha_11),
@@ -321,9 +324,9 @@ def _theory(mixture: Mixture, x1: float, x1_range) -> dict:
             return float(diffusion_coefficients(m, order=order).Lambda)
 
     out = {"mole_fraction": x1, "first_sonine": lam(x1, 1), "second_sonine": lam(x1, 2),
-           f"order_{CONVERGED_ORDER}": lam(x1, CONVERGED_ORDER),
-           "converged_order": CONVERGED_ORDER, "reference": "maxwellian"}
-    out["converged_over_window_mole_fractions"] = [lam(float(x), CONVERGED_ORDER)
+           f"order_{SONINE_ORDER}": lam(x1, SONINE_ORDER), "sonine_order": SONINE_ORDER,
+           "reference": "maxwellian", "converged": lam(x1, "converged")}
+    out["converged_over_window_mole_fractions"] = [lam(float(x), "converged")
                                                    for x in x1_range]
     return out
 
@@ -388,7 +391,7 @@ def summarize(result: SlabResult, config: SlabConfig, window=None) -> dict:
     x1_bulk = float(np.mean(x1)) if x1.size else math.nan
     theory = (_theory(config.mixture, x1_bulk, [float(x1.min()), float(x1.max())])
               if x1.size and 0 < x1_bulk < 1 else {})
-    conv = theory.get(f"order_{CONVERGED_ORDER}", math.nan)
+    conv = theory.get("converged", math.nan)
     cfg = result.config
     n_total = float(sum(result.species_counts))
     return {
