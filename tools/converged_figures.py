@@ -123,26 +123,11 @@ def fig17(data):
 def main() -> None:
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)
-        fig1(GROUPS["self_diffusion"].compute_converged(False,
-             data=_sonine_self_diffusion()))
+        sd = GROUPS["self_diffusion"]
+        fig1(sd.compute_converged(False, data=sd.compute_sonine(False)))
         fig10_13(GROUPS["segregation"].compute(False))
         fig14_15(GROUPS["phase"].compute(False))
         fig17(GROUPS["sonine_error"].compute(False))
-
-
-def _sonine_self_diffusion():
-    """The Sonine curves of Fig. 1 without its DSMC points."""
-    from granmix.figures.base import put_curve
-    from granmix.theory.diffusion import self_diffusion_coefficient
-
-    data: dict = {}
-    alpha = np.linspace(0.1, 1.0, 181)
-    for d in (2, 3):
-        for order, approx in ((1, "first"), (2, "second")):
-            D = self_diffusion_coefficient(d, alpha, order)
-            put_curve(data, f"d={d}, {approx} Sonine", alpha=alpha,
-                      D_ratio=D / self_diffusion_coefficient(d, 1.0, order))
-    return data
 
 
 if __name__ == "__main__":

@@ -146,10 +146,12 @@ def converged_values(mixture: Mixture, cache: Path | None = None, level: int | N
     stores = ([_read_store(SHIPPED_FILE)] if _use_shipped else []) + (
         [_read_store(run_file)] if run_file is not None else [])
     records: list[dict] = []
+    keys = []
     todo = []
     for k in range(flat.size):
         params = _params(flat[k])
         key = point_key(params, level)
+        keys.append(key)
         requested.add(key)
         found = _memory.get(key)
         for store in stores:
@@ -166,8 +168,7 @@ def converged_values(mixture: Mixture, cache: Path | None = None, level: int | N
             write_store(run_file)
         if progress is not None:
             progress(n + 1, len(todo))
-    for k, rec in enumerate(records):
-        _memory[point_key(_params(flat[k]), level)] = rec
+    _memory.update(zip(keys, records))
     out: dict[str, np.ndarray] = {}
     for f in FIELDS:
         col = np.array([np.nan if r[f] is None else float(r[f]) for r in records], dtype=float)

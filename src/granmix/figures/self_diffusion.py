@@ -30,14 +30,7 @@ def dsmc_alphas(quick: bool) -> np.ndarray:
 
 def compute(quick: bool, dsmc_cache: Path | None = None) -> dict:
     """Theory curves for d = 2, 3 and, where available, DSMC points with error bars."""
-    alpha = np.linspace(0.1, 1.0, 46 if quick else 181)
-    data: dict = {}
-    for d in DIMENSIONS:
-        for order, approx in ((1, "first"), (2, "second")):
-            D = self_diffusion_coefficient(d, alpha, order)
-            D1 = self_diffusion_coefficient(d, 1.0, order)
-            put_curve(data, f"d={d}, {approx} Sonine", alpha=alpha, D_ratio=D / D1,
-                      D_star=D)
+    data = compute_sonine(quick)
     compute_converged(quick, dsmc_cache, data)
     scale = scale_for(quick)
     for d in DIMENSIONS:
@@ -47,6 +40,19 @@ def compute(quick: bool, dsmc_cache: Path | None = None) -> dict:
         val, err = ratio_series(reqs, ref, dsmc_cache)
         put_curve(data, f"d={d}, DSMC", alpha=dsmc_alphas(quick), D_ratio=val, D_ratio_error=err)
     data["dsmc_status"] = np.array(describe_run(scale))
+    return data
+
+
+def compute_sonine(quick: bool, data: dict | None = None) -> dict:
+    """The first and second Sonine D(alpha)/D(1) of d = 2, 3 (eqs. 3.31, 3.30 corrected)."""
+    data = {} if data is None else data
+    alpha = np.linspace(0.1, 1.0, 46 if quick else 181)
+    for d in DIMENSIONS:
+        for order, approx in ((1, "first"), (2, "second")):
+            D = self_diffusion_coefficient(d, alpha, order)
+            D1 = self_diffusion_coefficient(d, 1.0, order)
+            put_curve(data, f"d={d}, {approx} Sonine", alpha=alpha, D_ratio=D / D1,
+                      D_star=D)
     return data
 
 
