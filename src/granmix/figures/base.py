@@ -19,7 +19,7 @@ from ..io import atomic_write_bytes
 from ..mixture import ParameterError
 
 __all__ = ["FigureSpec", "put_curve", "curve", "curve_names", "status", "save_figure",
-           "image_format"]
+           "image_format", "value_at"]
 
 
 @dataclass(frozen=True)
@@ -62,6 +62,17 @@ def curve(data: dict, name: str) -> dict[str, np.ndarray]:
     if not cols:
         raise KeyError(f"no curve {name!r}; have {curve_names(data)}")
     return cols
+
+
+def value_at(data: dict, name: str, xcol: str, x: float, ycol: str) -> float:
+    """Column ``ycol`` of curve ``name`` where its abscissa ``xcol`` equals ``x`` (to
+    ``numpy.isclose``); NaN if the curve was not computed or has no such abscissa (the
+    converged curves of the figures are evaluated at a few abscissae only)."""
+    if f"{name}:{xcol}" not in data:
+        return float("nan")
+    cur = curve(data, name)
+    at = np.isclose(cur[xcol], x)
+    return float(cur[ycol][at][0]) if np.any(at) else float("nan")
 
 
 def curve_names(data: dict) -> list[str]:

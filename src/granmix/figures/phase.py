@@ -29,7 +29,7 @@ from ..mixture import Mixture
 from ..segregation_diagram import phase_diagram
 from ..theory.diffusion import diffusion_coefficients
 from . import style
-from .base import FigureSpec, curve, image_format, put_curve, save_figure
+from .base import FigureSpec, curve, image_format, put_curve, save_figure, value_at
 from .converged_points import converged_values
 
 DIAMETER_RANGE = (1.0, 5.0)
@@ -203,19 +203,9 @@ def boundary_at(data, key, diameter_ratio):
                                   np.log(cur["mass_ratio"][order]))))
 
 
-def _converged_at(data, key, diameter_ratio):
-    """(converged, second Sonine) boundary m_1/m_2 at ``diameter_ratio`` (NaN if absent)."""
-    if f"{key}, converged:mass_ratio" not in data:
-        return float("nan"), float("nan")
-    cur = curve(data, f"{key}, converged")
-    at = np.isclose(cur["diameter_ratio"], diameter_ratio)
-    if not np.any(at):
-        return float("nan"), float("nan")
-    return float(cur["mass_ratio"][at][0]), float(cur["second_sonine_mass_ratio"][at][0])
-
-
 def _shift_row(label, data, key):
-    c, s = _converged_at(data, key, 4.0)
+    c, s = (value_at(data, f"{key}, converged", "diameter_ratio", 4.0, col)
+            for col in ("mass_ratio", "second_sonine_mass_ratio"))
     return (f"{label}: boundary m_1/m_2 at sigma_1/sigma_2=4, converged | second Sonine",
             f"{c:.4f} | {s:.4f} ({100 * (c / s - 1):+.1f}%)", "(not in the paper)")
 

@@ -17,7 +17,7 @@ from scipy.optimize import brentq
 from ..mixture import Mixture
 from ..theory.diffusion import diffusion_coefficients, evaluate_both
 from . import style
-from .base import FigureSpec, curve, put_curve
+from .base import FigureSpec, curve, put_curve, value_at
 from .converged_points import converged_values
 
 ELASTIC_MOLE_FRACTIONS = (0.2, 0.5, 0.8)
@@ -228,22 +228,13 @@ def _h10(data):
     rows = [("Fig. 10: min Lambda[2] for sigma_1/sigma_2 > 1 | max |Lambda[1]|",
              f"{lo:.4f} | {hi:.1e}", "Lambda[2] > 0 (BNE), Lambda[1] = 0")]
     for x in ELASTIC_MOLE_FRACTIONS:
-        c = _converged_at(data, f"fig10, x1={x:g}", "diameter_ratio", 5.0, "Lambda")
+        c = value_at(data, f"fig10, x1={x:g}, converged", "diameter_ratio", 5.0, "Lambda")
         s2 = float(np.interp(5.0, *(curve(data, f"fig10, x1={x:g}")[k]
                                     for k in ("diameter_ratio", "Lambda_2"))))
         if np.isfinite(c):
             rows.append((f"Fig. 10: Lambda at sigma_1/sigma_2=5, x_1={x:g}, converged | second",
                          f"{c:.4f} | {s2:.4f}", "(not in the paper)"))
     return rows
-
-
-def _converged_at(data, key, xcol, x, ycol):
-    """The converged ``ycol`` of curve ``key`` at abscissa ``x`` (NaN if not computed)."""
-    if f"{key}, converged:{xcol}" not in data:
-        return float("nan")
-    cur = curve(data, f"{key}, converged")
-    at = np.isclose(cur[xcol], x)
-    return float(cur[ycol][at][0]) if np.any(at) else float("nan")
 
 
 def _h11(data):
@@ -260,7 +251,7 @@ def _h11(data):
         xc = curve(data, "fig11, converged critical x_1")["x_1c"]
         rows.append(("Fig. 11 (b): x_1c of the converged solution", f"{xc[1]:.4f}",
                      "(not in the paper)"))
-    c = _converged_at(data, "fig11, case b", "x_1", 0.0, "Lambda")
+    c = value_at(data, "fig11, case b, converged", "x_1", 0.0, "Lambda")
     if np.isfinite(c):
         rows.append(("Fig. 11 (b): Lambda at x_1 -> 0, converged | second Sonine",
                      f"{c:.4f} | {cur['Lambda_2'][0]:.4f}", "(not in the paper)"))
@@ -285,7 +276,7 @@ def _h13(data):
              "sign change at high inelasticity for sigma_1/sigma_2 = 5" if om == 5
              else "no sign change mentioned") for om in (3.0, 5.0)]
     for om in (3.0, 5.0):
-        c = _converged_at(data, f"fig13, omega={om:g}", "alpha", 0.5, "Lambda_ratio")
+        c = value_at(data, f"fig13, omega={om:g}, converged", "alpha", 0.5, "Lambda_ratio")
         if np.isfinite(c):
             s2 = float(np.interp(0.5, *(curve(data, f"fig13, omega={om:g}")[k]
                                         for k in ("alpha", "Lambda_ratio"))))

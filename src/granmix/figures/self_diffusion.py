@@ -17,7 +17,7 @@ import numpy as np
 from ..mixture import Mixture
 from ..theory.diffusion import self_diffusion_coefficient
 from . import style
-from .base import FigureSpec, curve, put_curve
+from .base import FigureSpec, curve, put_curve, value_at
 from .converged_points import converged_values
 from .dsmc_points import DSMCRequest, describe_run, ratio_series, scale_for
 
@@ -101,12 +101,10 @@ def headline(data: dict) -> list:
         rows.append((f"Fig. 1, d={d}: D(0.1)/D(1), first | second Sonine",
                      f"{f['D_ratio'][i]:.3f} | {s['D_ratio'][i]:.3f}",
                      "second Sonine below first; closer to DSMC (esp. disks)"))
-        if f"d={d}, converged:alpha" in data:
-            c = curve(data, f"d={d}, converged")
-            at = np.isclose(c["alpha"], 0.1)
-            if np.any(at):
-                rows.append((f"Fig. 1, d={d}: D(0.1)/D(1), converged",
-                             f"{float(c['D_ratio'][at][0]):.3f}", "(not in the paper)"))
+        c = value_at(data, f"d={d}, converged", "alpha", 0.1, "D_ratio")
+        if np.isfinite(c):
+            rows.append((f"Fig. 1, d={d}: D(0.1)/D(1), converged", f"{c:.3f}",
+                         "(not in the paper)"))
     return rows
 
 

@@ -31,7 +31,7 @@ import numpy as np
 from ..mixture import Mixture
 from ..theory.diffusion import diffusion_coefficients
 from . import style
-from .base import FigureSpec, curve, put_curve
+from .base import FigureSpec, curve, put_curve, value_at
 from .converged_points import converged_values
 from .dsmc_points import DSMCRequest, describe_run, ratio_series, scale_for
 
@@ -199,14 +199,13 @@ def headline_fig3(data):
              "differ by 26%"),
             ("Fig. 3: same, relative to the first Sonine", f"{100 * (1 - 1 / (1 + rd)):+.1f}%",
              "differ by 26%")]
-    conv = curve(data, "fig3, converged")
-    at5 = np.isclose(conv["mass_ratio"], 5.0)
-    if np.any(at5):
+    conv = value_at(data, "fig3, converged", "mass_ratio", 5.0, "D_ratio")
+    if np.isfinite(conv):
         second = Mixture.create(3, 0.0, 5.0, DIAMETER_RATIO, alpha=FIG3_ALPHA)
         el = Mixture.create(3, 0.0, 5.0, DIAMETER_RATIO, alpha=1.0)
         r2 = float(tracer_diffusion(second, 2) / tracer_diffusion(el, 2))
         rows.append(("Fig. 3: mu=5, D/D(1): converged | second Sonine",
-                     f"{float(conv['D_ratio'][at5][0]):.1f} | {r2:.1f}",
+                     f"{conv:.1f} | {r2:.1f}",
                      "(not in the paper; DSMC: see the figure)"))
     return rows
 
