@@ -36,8 +36,8 @@ from .engine import sphere_area
 
 __all__ = ["Resolution", "SpeedBasis", "CollisionTables", "collision_tables",
            "pair_collision_tables", "reduced_pair_tables", "cached_tables", "scaled_tables",
-           "table_key", "piece_coefficients", "TABLE_CACHE_BYTES", "clear_table_cache",
-           "table_cache_info"]
+           "table_key", "table_factors", "piece_coefficients", "TABLE_CACHE_BYTES",
+           "clear_table_cache", "table_cache_info"]
 
 
 @dataclass(frozen=True)
@@ -392,10 +392,14 @@ def scaled_tables(reduced: CollisionTables, scale: float, dimension: int,
     """``weight`` times the tables of bases ``scale`` times the reduced ones: velocities
     scaled by lambda multiply T0 by lambda^(2d+1) and T1a, T1b by lambda^(2d+3) (the two
     speed measures, sigma . g, and the v.v' of the vector tables). New arrays."""
-    d = dimension
-    w0 = weight * scale ** (2 * d + 1)
-    w1 = weight * scale ** (2 * d + 3)
+    w0, w1 = table_factors(scale, dimension, weight)
     return CollisionTables(w0 * reduced.t0, w1 * reduced.t1a, w1 * reduced.t1b)
+
+
+def table_factors(scale: float, dimension: int, weight: float = 1.0) -> tuple[float, float]:
+    """The factors of :func:`scaled_tables`: (of T0, of T1a and T1b)."""
+    d = dimension
+    return weight * scale ** (2 * d + 1), weight * scale ** (2 * d + 3)
 
 
 def pair_collision_tables(kappa_ij: float, kappa_ji: float, basis_i: SpeedBasis,

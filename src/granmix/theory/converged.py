@@ -52,6 +52,7 @@ from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
 import numpy as np
+import scipy.linalg
 
 from ..mixture import Mixture, hemisphere_factor
 from ..quadrature.brackets import nu_0, pair_geometry
@@ -61,7 +62,7 @@ from ..quadrature.speed_grid import (
     SpeedBasis,
     cached_tables,
     reduced_pair_tables,
-    scaled_tables,
+    table_factors,
     table_key,
 )
 from ..resources import check_memory
@@ -170,6 +171,27 @@ def _threads() -> int:
     return max(1, min(4, os.cpu_count() or 1))
 
 
+class _Table:
+    """One weak-form table (axes a, b, k: trial on particle 1, trial on particle 2, test) in
+    reduced units with its scale factor, and its two contractions with a coefficient vector
+    (matrix products on a view; numpy's einsum was 3-6 times slower)."""
+
+    __slots__ = ("t", "w")
+
+    def __init__(self, t: np.ndarray, w: float):
+        self.t = t
+        self.w = w
+
+    def first(self, u: np.ndarray) -> np.ndarray:
+        """sum_a T[a, b, k] u_a as a (k, b) matrix."""
+        ka, kb, kk = self.t.shape
+        return ((self.w * u) @ self.t.reshape(ka, kb * kk)).reshape(kb, kk).T
+
+    def second(self, u: np.ndarray) -> np.ndarray:
+        """sum_b T[a, b, k] u_b as a (k, a) matrix."""
+        return np.matmul(self.w * u, self.t).T
+
+
 class _Operators:
     """Tables and one-particle matrices of one point (both species, all ordered pairs)."""
 
@@ -202,14 +224,17 @@ class _Operators:
         elif missing:
             with ThreadPoolExecutor(min(_threads(), len(missing))) as pool:  # no GIL held
                 reduced.update(zip(missing, pool.map(table, missing)))
+        # the reduced tables with the factors of scaled_tables (their scaling, applied to the
+        # contractions instead of to new arrays: the collision integrals are linear in them)
         self.tables = {}
         for (i, j) in pairs:
             red = reduced[keys[i, j]]
             for a, b, t in ((i, j, red[0]), (j, i, red[1])):
                 if (a, b) not in self.tables:
                     w = geom.sigma[(a, b)] ** (d - 1)
-                    s = scaled_tables(t, bases[i].scale, d, w)
-                    self.tables[a, b] = (s.t0, s.t1a, s.t1b)
+                    w0, w1 = table_factors(bases[i].scale, d, w)
+                    self.tables[a, b] = (_Table(t.t0, w0), _Table(t.t1a, w1),
+                                         _Table(t.t1b, w1))
         self.one = []
         for b in bases:
             v, wv = b.nodes
@@ -231,7 +256,7 @@ class _Operators:
         for i in (0, 1):
             r = zeta * (self.one[i]["drift"] @ u[i])
             for j in (0, 1):
-                r = r - x[j] * np.einsum("abk,a,b->k", self.tables[i, j][0], u[i], u[j])
+                r = r - x[j] * (self.tables[i, j][0].first(u[i]) @ u[j])
             out.append(r)
         cons = [self.one[0]["mass"] @ u[0] - 1.0, self.one[1]["mass"] @ u[1] - 1.0,
                 sum(x[i] * m[i] * (self.one[i]["energy"] @ u[i]) for i in (0, 1)) / self.d - 1.0]
@@ -247,8 +272,8 @@ class _Operators:
             J[rows, -1] = self.one[i]["drift"] @ u[i]
             for j in (0, 1):
                 t0 = self.tables[i, j][0]
-                J[rows, off[i]:off[i] + K[i]] -= x[j] * np.einsum("abk,b->ka", t0, u[j])
-                J[rows, off[j]:off[j] + K[j]] -= x[j] * np.einsum("abk,a->kb", t0, u[i])
+                J[rows, off[i]:off[i] + K[i]] -= x[j] * t0.second(u[j])
+                J[rows, off[j]:off[j] + K[j]] -= x[j] * t0.first(u[i])
         r0 = K[0] + K[1]
         m = self.geom.mass
         J[r0, :K[0]] = self.one[0]["mass"]
@@ -265,7 +290,7 @@ class _Operators:
             it += 1
             R = self.hcs_residual(u, zeta, x)
             J = self.hcs_jacobian(u, zeta, x)
-            step = np.linalg.lstsq(J, -R, rcond=None)[0]
+            step = _solve_consistent(J, -R)
             u = (u[0] + step[:K0], u[1] + step[K0:-1])
             zeta = zeta + step[-1]
             change = max(abs(step[-1]) / zeta_unit,
@@ -284,7 +309,7 @@ class _Operators:
         J = self.hcs_jacobian(u, zeta, x)
         # the residual is linear in (x_1, x_2): its x_1-derivative is a difference
         dR = self.hcs_residual(u, zeta, (1.0, 0.0)) - self.hcs_residual(u, zeta, (0.0, 1.0))
-        dz = np.linalg.lstsq(J, -dR, rcond=None)[0]
+        dz = _solve_consistent(J, -dR)
         K0 = self.bases[0].size
         return (dz[:K0], dz[K0:-1]), float(dz[-1])
 
@@ -297,11 +322,10 @@ class _Operators:
             j = 1 - i
             t_ii, t_ij = self.tables[i, i], self.tables[i, j]
             # L_i X = -(x_i J_ii[phi_i, X] + x_i J_ii[X, phi_i] + x_j J_ij[X, phi_j]), (3.9)
-            blocks[i, i] = -(x[i] * np.einsum("abk,a->kb", t_ii[2], u[i])
-                             + x[i] * np.einsum("abk,b->ka", t_ii[1], u[i])
-                             + x[j] * np.einsum("abk,b->ka", t_ij[1], u[j]))
+            blocks[i, i] = -(x[i] * t_ii[2].first(u[i]) + x[i] * t_ii[1].second(u[i])
+                             + x[j] * t_ij[1].second(u[j]))
             # M_i X_j = -x_i J_ij[phi_i, X_j], (3.10); scaled: X_j = x_j Y_j, row over x_i
-            blocks[i, j] = -(x[j] if scaled else x[i]) * np.einsum("abk,a->kb", t_ij[2], u[i])
+            blocks[i, j] = -(x[j] if scaled else x[i]) * t_ij[2].first(u[i])
         return blocks
 
     def _cooling(self, i, e, zeta):
@@ -374,12 +398,21 @@ class _Operators:
         return M, y, a_system, gram
 
 
+def _solve_consistent(M, y):
+    """Least-squares solution of M z = y (more rows than unknowns: the constraints), by the
+    complete orthogonal factorization with column pivoting of LAPACK's gelsy. It is 2-5
+    times faster than the SVD (gelsd) of numpy.linalg.lstsq on these systems (a cached point
+    of benchmarks/converged.py spent a third of its time there); the solutions agree to
+    rounding (tests/theory/test_converged.py)."""
+    return scipy.linalg.lstsq(M, y, lapack_driver="gelsy", check_finite=False)[0]
+
+
 def _lstsq(M, y):
     """Least-squares solution of a consistent system (rows normalized) and its relative
     residual."""
     rs = np.linalg.norm(M, axis=1)
     rs[rs == 0] = 1.0
-    z = np.linalg.lstsq(M / rs[:, None], y / rs, rcond=None)[0]
+    z = _solve_consistent(M / rs[:, None], y / rs)
     scale = max(float(np.max(np.abs(y / rs))), 1e-300)
     return z, float(np.max(np.abs((M @ z - y) / rs))) / scale
 
