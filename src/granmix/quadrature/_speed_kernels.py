@@ -183,10 +183,87 @@ def _cubic_pieces(x, inv_h, n_int, coef, out):
     return j
 
 
+#: 4-point Gauss-Legendre rule on [-1, 1]: exact for the degree-6 integrands of
+#: :func:`_sphere_gain` (r, r^2 + c^2 - R^2 and a cubic piece)
+_GAUSS4_X = np.array([-0.8611363115940526, -0.3399810435848563, 0.3399810435848563,
+                      0.8611363115940526])
+_GAUSS4_W = np.array([0.3478548451374538, 0.6521451548625461, 0.6521451548625461,
+                      0.3478548451374538])
+
+
+@njit(cache=True, inline="always", fastmath={"contract"})
+def _sphere_gain(own2, dot12, other2, g, g_own, kappa, pref_w, h, inv_h, n_int, coef, vmax,
+                 gx, gw, buf, loc0, loc1, loc2):
+    r"""The gain of one particle for one pre-collision pair, integrated exactly over the
+    impact direction (d = 3), added to ``loc0/1/2`` (test functions psi_k of its species).
+
+    The particle's post-collision velocity v' = v - kappa (sigma.g) sigma lies on the sphere
+    of centre c = v - (kappa/2) g and radius R = kappa g/2, and the hard-sphere measure of
+    the impact direction is uniform there: int d sigma Theta(sigma.g)(sigma.g) F =
+    (g/4) int dn F(c + R n). For F = psi_k(v') and F = (u . v') psi_k(v') the integral over n
+    reduces to one over r = v' in [abs(c - R), c + R] (cut at vmax):
+    (2 pi/(c R)) int psi_k r dr and (2 pi (u . c)/(c R)) int (r^2 + c^2 - R^2)/(2 c^2) psi_k
+    r dr, u = v (T1a) or the other particle's velocity (T1b). On each knot interval the
+    integrand is a polynomial of degree 6, integrated by 4-point Gauss to rounding.
+
+    own2 = v^2, other2: the other's speed squared, dot12 = v_1 . v_2, g_own = g-hat . v in
+    the particle's frame (g = v - v_other); pref_w: the pair-angle weight (no g). Returns the
+    first and last test index touched (n_basis, -1 when none)."""
+    lo = coef.shape[0] + 3
+    hi = -1
+    R = 0.5 * kappa * g
+    c2 = own2 - kappa * g * g_own + R * R
+    if c2 <= 0.0:
+        return lo, hi
+    c = np.sqrt(c2)
+    ra = abs(c - R)
+    rb = c + R
+    if rb > vmax:
+        rb = vmax
+    if not ra < rb:
+        return lo, hi
+    pref = pref_w * g * np.pi / (2.0 * c * R)
+    f1 = (own2 - 0.5 * kappa * g * g_own) / (2.0 * c2)
+    f2 = (dot12 - 0.5 * kappa * (dot12 - other2)) / (2.0 * c2)
+    shift = c2 - R * R
+    ja = int(ra * inv_h)
+    jb = int(rb * inv_h)
+    if jb >= n_int:
+        jb = n_int - 1
+    for j in range(ja, jb + 1):
+        x0 = j * h
+        x1 = x0 + h
+        if ra > x0:
+            x0 = ra
+        if rb < x1:
+            x1 = rb
+        if not x0 < x1:
+            continue
+        half = 0.5 * (x1 - x0)
+        mid = 0.5 * (x1 + x0)
+        for e in range(4):
+            r = mid + half * gx[e]
+            t = r * inv_h - j
+            for s_ in range(4):
+                buf[s_] = (((coef[j, 3, s_] * t + coef[j, 2, s_]) * t + coef[j, 1, s_]) * t
+                           + coef[j, 0, s_])
+            w = pref * half * gw[e] * r
+            q = r * r + shift
+            for s_ in range(4):
+                t0 = w * buf[s_]
+                loc0[j + s_] += t0
+                loc1[j + s_] += t0 * f1 * q
+                loc2[j + s_] += t0 * f2 * q
+        if j < lo:
+            lo = j
+        hi = j + 3
+    return lo, hi
+
+
 #: fastmath "contract" only: multiply-adds may be fused (rounding-level changes, measured
 #: 5e-16 of a table's maximum; the kernel is about 30 % faster). No reassociation.
 @njit(cache=True, nogil=True, fastmath={"contract"})
-def joint_pair_tables(d, same, kappa_1, kappa_2,
+def joint_pair_tables(d, same, exact, kappa_1, kappa_2,
                       v1, w1, idx1, val1, n_basis_1, h1, n_int_1, coef_1,
                       v2, w2, idx2, val2, n_basis_2, h2, n_int_2, coef_2,
                       pair_x, pair_w, sig_s, sig_c, sig_w, phi_c, phi_w):
@@ -204,6 +281,9 @@ def joint_pair_tables(d, same, kappa_1, kappa_2,
     ``same``: i = j (identical bases, kappa_1 = kappa_2). Exchange symmetry: the (q, p)
     contribution to particle 1 is the (p, q) contribution to particle 2, so only p <= q are
     visited, and both particles' contributions go to the one set of tables (returned twice).
+
+    ``exact`` (d = 3 only): the impact direction is integrated exactly (:func:`_sphere_gain`)
+    instead of by the impact x azimuth rule, which is then not used.
     """
     t0 = np.zeros((n_basis_1, n_basis_2, n_basis_1))
     t1a = np.zeros((n_basis_1, n_basis_2, n_basis_1))
@@ -241,6 +321,10 @@ def joint_pair_tables(d, same, kappa_1, kappa_2,
             c_nf[n_, f] = sig_c[n_] * phi_c[f]
             w_nf[n_, f] = sig_w[n_] * phi_w[f] * sig_s[n_]
             w_all += w_nf[n_, f]
+    if exact:
+        w_all = np.pi  # int d sigma Theta(s) s, which the impact rule gives to rounding
+    gx = _GAUSS4_X
+    gw = _GAUSS4_W
     # d = 2: the pair angle's nodes do not depend on the speeds
     cos_2 = np.empty(n_pair)
     wm_2 = np.empty(n_pair)
@@ -281,6 +365,22 @@ def joint_pair_tables(d, same, kappa_1, kappa_2,
                 wmg = wm * g
                 rate += wmg * w_all
                 rate_dot += wmg * w_all * dot12
+                if exact:
+                    j, k = _sphere_gain(a2, dot12, b2, g, ga, kappa_1, wm, h1, inv_h1,
+                                        n_int_1, coef_1, vmax1, gx, gw, buf, loc0, loc1, loc2)
+                    if j < lo:
+                        lo = j
+                    if k > hi:
+                        hi = k
+                    if both:
+                        j, k = _sphere_gain(b2, dot12, a2, g, ga2, kappa_2, wm, h2, inv_h2,
+                                            n_int_2, coef_2, vmax2, gx, gw, buf, mloc0, mloc1,
+                                            mloc2)
+                        if j < lo2:
+                            lo2 = j
+                        if k > hi2:
+                            hi2 = k
+                    continue
                 for n_ in range(n_sig):
                     s = sig_s[n_]
                     kgs = kappa_1 * g * s

@@ -11,9 +11,12 @@ solutions included, and it converges as the knots are refined.
 All collision integrals are the weak-form tables of :mod:`granmix.quadrature._speed_kernels`
 (T0 for J_ij[phi_i, phi_j] against isotropic test functions; T1a, T1b for the linearized
 operator acting on a vector perturbation of particle 1 or of particle 2), by product Gauss
-quadrature of the pre-collision pair (speeds v_1, v_2, their relative angle) and of the
-impact direction. Every quadrature is refined together with the knots
-(:class:`Resolution`), so that "doubling the resolution" refines everything at once.
+quadrature of the pre-collision pair (speeds v_1, v_2, their relative angle). For d = 3 the
+impact direction is integrated exactly: the post-collision velocity lies on a sphere on which
+the hard-sphere measure is uniform, which leaves a one-dimensional integral of a piecewise
+polynomial (``_speed_kernels._sphere_gain``); for d = 2, and in the reference kernel
+:func:`collision_tables`, by a Gauss rule. Every quadrature is refined together with the
+knots (:class:`Resolution`), so that "doubling the resolution" refines everything at once.
 
 ``benchmarks/converged.py`` wraps the private ``_joint_tables`` to time the kernel's share of
 a point (tests/test_architecture.py allows it).
@@ -46,7 +49,9 @@ class Resolution:
 
     intervals: knot intervals of each species' B-spline basis; outer: Gauss points per knot
     interval for the speed integrals; pair, impact, azimuth: Gauss points for the relative
-    angle of the pair, the impact parameter and the azimuth of the impact direction.
+    angle of the pair, the impact parameter and the azimuth of the impact direction (the last
+    two unused by the d = 3 tables of the converged solution, which integrate the impact
+    direction exactly).
     """
 
     intervals: int
@@ -57,17 +62,23 @@ class Resolution:
 
     @classmethod
     def level(cls, level: int) -> Resolution:
-        """Level 0 (the default of the converged solution): knots at 1/3 of the thermal speed,
-        8 x 9 x 9 angular nodes (pair, impact, azimuth); each level doubles every count.
+        """Level 0 (the default of the converged solution): knots at 1/4 of the thermal speed
+        (``theory.converged._BASE_SPACING``), 12 pair-angle nodes (48 for d = 2) and 12 x 12
+        impact x azimuth nodes; each level doubles every count. For d = 3 the impact
+        direction is integrated exactly (``_speed_kernels._sphere_gain``), so the impact and
+        azimuth counts serve the d = 2 impact rule and the quadrature reference kernel only.
 
-        The angular counts were chosen by measurement: with 6 x 6 impact x azimuth nodes the
-        level 0 -> 1 change of D_p* reached 1.4e-4 (x_1 = 0.1, mu = omega = 0.5, alpha =
-        0.9/0.7/0.8); with 9 x 9 it is 6e-7, and doubling the knots alone changes nothing
-        measurable."""
+        Chosen by measurement, one rule refined at a time (docs/converged.md, "How the
+        quadrature was chosen"). At x_1 = 0.5, m_1/m_2 = 2, sigma_1/sigma_2 = 5, alpha = 0.5 the
+        earlier 8 pair x 9 x 9 impact nodes left D_p* and Lambda 2.7e-4 and 1.0e-4 off through
+        the pair angle and 1.6e-4 and 6e-5 through the impact rule; with the exact impact
+        integral, 12 -> 24 pair nodes changes them by 1.5e-6 and 9e-7. The knots at 1/3 of
+        the thermal speed then still left D_p* 1.8e-4 off (level 0 -> 1); at 1/4 it is
+        2.8e-6."""
         if isinstance(level, bool) or not isinstance(level, (int, np.integer)) or level < 0:
             raise ValueError(f"resolution level must be an integer >= 0, got {level!r}")
         f = 2 ** int(level)
-        return cls(intervals=24 * f, outer=4, pair=8 * f, impact=9 * f, azimuth=9 * f)
+        return cls(intervals=24 * f, outer=4, pair=12 * f, impact=12 * f, azimuth=12 * f)
 
 
 def _merge_first_two(a: np.ndarray, axis: int) -> np.ndarray:
@@ -298,13 +309,21 @@ def _even(tables, d):
 
 
 def _joint_tables(kappa_ij: float, kappa_ji: float, basis_i: SpeedBasis, basis_j: SpeedBasis,
-                  resolution: Resolution) -> tuple[CollisionTables, CollisionTables]:
+                  resolution: Resolution, exact: bool | None = None
+                  ) -> tuple[CollisionTables, CollisionTables]:
+    """Both ordered pairs' tables, one kernel pass. ``exact`` (default: d = 3): the impact
+    direction integrated exactly (d = 3 only); False: by the impact x azimuth rule, as
+    :func:`collision_tables` (the reference the tests compare with)."""
     d = basis_i.dimension
     if d not in (2, 3) or basis_j.dimension != d:
         raise ValueError(f"the speed-grid tables are implemented for d = 2 and 3, got {d}")
+    if exact is None:
+        exact = d == 3
+    if exact and d != 3:
+        raise ValueError("the exact impact-direction integral is implemented for d = 3")
     same = basis_i == basis_j and kappa_ij == kappa_ji
     raw = _speed_kernels.joint_pair_tables(
-        d, same, float(kappa_ij), float(kappa_ji), *_kernel_basis(basis_i),
+        d, same, bool(exact), float(kappa_ij), float(kappa_ji), *_kernel_basis(basis_i),
         *_kernel_basis(basis_j), *_angular_rules(d, resolution))
     t_ij = _even(raw[:3], d)
     return t_ij, (t_ij if same else _even(raw[3:], d))

@@ -80,8 +80,11 @@ __all__ = ["converged_solution", "ConvergedPoint", "solve_point", "cutoff_change
            "SOLVER_VERSION"]
 
 #: bump when a change of the method changes the numbers it returns (beyond rounding): stored
-#: converged values (granmix.figures.converged_points) are keyed by it
-SOLVER_VERSION = 1
+#: converged values (granmix.figures.converged_points) are keyed by it. 2: the impact
+#: direction integrated exactly (d = 3), 12 pair-angle nodes at level 0 (were 8, with 9 x 9
+#: impact x azimuth nodes), knots at 1/4 of the thermal speed (were 1/3), and the gelsy
+#: least-squares solves
+SOLVER_VERSION = 2
 
 #: resolution level of :func:`converged_solution` (:meth:`Resolution.level`); level 1
 #: doubles every count of the grid and of the quadratures (docs/converged.md: the table)
@@ -95,7 +98,7 @@ CUTOFF_TOLERANCE = 1e-5
 #: largest speed range, in thermal speeds of the species (c = v/v_i)
 MAX_CUTOFF = 40.0
 #: knot spacing in c = v/v_i at level 0 (halved per level)
-_BASE_SPACING = 1.0 / 3.0
+_BASE_SPACING = 0.25
 #: first cut-off: the larger of the Gaussian cut-off and 40 decays of exp(-lambda v)
 _C_GAUSS = 6.5
 _TAIL_DECADES = 40.0
