@@ -23,12 +23,12 @@ Issue 13 sets the goal of <= 20 ms per point on one core with cached tables. BLA
 to one thread here (``OPENBLAS_NUM_THREADS`` etc. = 1 unless set): on a loaded machine its
 threads make the small dense solves 10-100 times slower.
 
-Measured on the shared 2-core VM (docs/converged.md, section Speed, has the output): with
-cached tables most points take 20-37 ms of CPU, the mu = 5 tracer (the widest speed ranges)
-64-107 ms, so the goal is not met, though most points are within 2x of it. A new point takes
-0.7-6 s, 91-98 % of it waiting for the table kernel, 35-300 times the goal. The cache repeats
-only exactly equal tables (like-species tables at the same alpha_ii and speed range,
-self-diffusion), so a phase diagram of new points is still far from the goal.
+Measured on the shared 2-core VM at SOLVER_VERSION 2 (docs/converged.md, section Speed, has
+the output): with cached tables most points take 19-31 ms of CPU, the mu = 5 tracer (the
+widest speed ranges) 54 ms, so the goal is not met. A new point takes 0.9-15 s, 94-99 % of it
+waiting for the table kernel. The cache repeats only exactly equal tables (like-species
+tables at the same alpha_ii and speed range, self-diffusion), so a phase diagram of new
+points is still far from the goal.
 
     python benchmarks/converged.py
 """
