@@ -54,6 +54,19 @@ def test_a_slab_too_thin_for_its_knudsen_layers_is_not_a_result(tmp_path, capsys
     assert "NOT A RESULT" in captured.err and "(not a result)" in captured.out
 
 
+def test_with_gravity_the_lambda_fit_is_labelled_and_the_rising_species_printed(tmp_path,
+                                                                                 capsys):
+    out = tmp_path / "grav"
+    code = granmix_main(["dsmc", "segregation", *SMALL, "--wall-temperatures", "3,1",
+                         "--gravity", "0.04", "--out", str(out)])
+    data = json.loads((out / "result.json").read_text())
+    assert code == (0 if data["status"] == "steady" else 3)
+    assert data["thermal_diffusion_factor"]["is_thermal_diffusion_factor"] is False
+    assert data["gravity"]["rises"] in ("species 1", "species 2", "undecided")
+    printed = capsys.readouterr().out
+    assert "not Lambda" in printed and "rises" in printed and "g = 0 criterion" in printed
+
+
 @pytest.mark.parametrize("args, message", [
     (["--wall-temperatures", "1.5"], "--wall-temperatures must be two numbers"),
     (["--wall-temperatures", "1.5,-1"], "wall_temperatures must be two finite numbers"),

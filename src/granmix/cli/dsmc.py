@@ -407,7 +407,9 @@ def _print_segregation(summary: dict) -> None:
         table.add_column(col)
     shown = _fmt(lam["value"], lam["error"]) if lam["valid"] else \
         f"{_fmt(lam['value'])} (not a result)"
-    table.add_row("Lambda (DSMC)", shown)
+    grav = summary.get("gravity")
+    table.add_row("-dln(n1/n2)/dlnT (not Lambda)" if "gravity" in summary
+                  else "Lambda (DSMC)", shown)
     if lam["valid"]:
         table.add_row("error widened for block correlation",
                       f"x{lam['factor']:.3g} (lag-1 {lam['lag1_correlation_corrected']:.2f})")
@@ -417,6 +419,24 @@ def _print_segregation(summary: dict) -> None:
         if key in th:
             table.add_row(name, _fmt(th[key]))
     table.add_row("regime", summary["regime"])
+    if grav:
+        sl = grav["slope_ln_n1_over_n2"]
+        table.add_row("gravity g (m g H/T)", f"{grav['gravity']:g} "
+                                             f"({_fmt(grav['barometric_number'])})")
+        table.add_row("d ln(n1/n2)/dz DSMC", _fmt(sl["value"], sl["error"]))
+        table.add_row("rises", grav["rises"])
+        for key, name in (("converged", "converged solution"),
+                          ("second_sonine", "second Sonine")):
+            pr = grav["predicted_slope"].get(key)
+            if pr:
+                table.add_row(f"predicted slope ({name})",
+                              f"{_fmt(pr['value'], pr['error'])} ({pr['rises']}; "
+                              f"{pr['deviation_in_errors']:+.1f} errors)")
+        g0 = grav.get("zero_gravity_criterion")
+        if g0:
+            table.add_row("g = 0 criterion (sign of Lambda)",
+                          f"{g0['paper_regime']}: {g0['rises']}"
+                          + (" (reversed by gravity)" if g0["reversed_by_gravity"] else ""))
     table.add_row("bulk x1", _fmt(summary["mole_fraction_bulk"]))
     tr = summary["temperature_range_bulk"] or [math.nan, math.nan]
     table.add_row("bulk T range", f"{_fmt(tr[0])} – {_fmt(tr[1])}")

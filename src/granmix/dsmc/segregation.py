@@ -18,7 +18,12 @@ From the block sums of :func:`granmix.dsmc.slab.run_slab`:
   (or hydrostatic, with gravity), the local Knudsen numbers lambda_local abs(d ln T/dz) and
   lambda_local abs(d ln x_1/dz) are small along the window;
 * the **theory** at the bulk mole fraction: Lambda in the first and second Sonine
-  approximations and the converged order-N value (:func:`granmix.diffusion_coefficients`).
+  approximations and the converged order-N value (:func:`granmix.diffusion_coefficients`);
+* with **gravity** (:func:`gravity_segregation`): the slope of ln(n_1/n_2) against z, which
+  species rises, and the Navier-Stokes prediction of that slope, -Lambda d ln T/dz -
+  Lambda_p d ln p/dz (Lambda_p = D_p*/(x_1 x_2 D*), :func:`predicted_slope`), from the
+  measured gradients. The fit of Lambda is then not the thermal diffusion factor (it holds
+  the pressure-diffusion term too); ``result.json`` says so.
 
 :func:`run_segregation` runs (or resumes) a slab and writes ``profiles.csv`` and
 ``result.json`` atomically (:mod:`granmix.io`).
@@ -46,7 +51,7 @@ from .slab import SLAB_KERNEL_VERSION, SlabConfig, SlabResult, run_slab
 __all__ = ["profiles", "fit_lambda", "bulk_window", "knudsen", "steady_state", "summarize",
            "run_segregation", "profile_rows", "KNUDSEN_LAYER", "KNUDSEN_MAX",
            "SONINE_ORDER", "PROFILE_FIELDS", "ESTIMATOR", "correlation_factor",
-           "CORRELATION_CLIP"]
+           "CORRELATION_CLIP", "gravity_segregation", "predicted_slope", "RISES_ERRORS"]
 
 #: mean free paths (local, at each wall) left out of the fit window on each side
 KNUDSEN_LAYER = 3.0
@@ -57,6 +62,8 @@ KNUDSEN_MAX = 0.1
 SONINE_ORDER = 6
 #: fewest bins in a fit window
 MIN_WINDOW_BINS = 4
+#: with gravity, a species "rises" when the slope of ln(n_1/n_2) is this many errors from 0
+RISES_ERRORS = 3.0
 ESTIMATOR = ("least-squares slope of ln(n1/n2) against ln T over the bins of the bulk "
              "window of the time-averaged profiles, Lambda = -slope (eq. 6.1); error: "
              "delete-one-block jackknife widened by sqrt((1 + r)/(1 - r)), r the "
@@ -310,24 +317,41 @@ def steady_state(result: SlabResult, config: SlabConfig) -> dict:
     return out
 
 
-def _theory(mixture: Mixture, x1: float, x1_range) -> dict:
+def _theory(mixture: Mixture, x1: float, x1_range, pressure: bool = False) -> dict:
     """Lambda of the theory at the bulk mole fraction: first and second Sonine, order
     SONINE_ORDER (the paper's Maxwellian reference) and the converged solution
     (``order="converged"``, docs/converged.md), which the DSMC is compared with; the
-    converged Lambda also at the ends of the window's x_1 range. NaN where undefined."""
-    def lam(x, order):
+    converged Lambda also at the ends of the window's x_1 range. NaN where undefined.
+    ``pressure`` (runs with gravity): also the pressure-diffusion factor
+    Lambda_p = D_p*/(x_1 x_2 D*) of the same solutions, under ``pressure_diffusion_factor``."""
+    def coefficients(x, order):
         m = Mixture.create(int(mixture.dimension), x, float(mixture.mass_ratio),
                            float(mixture.diameter_ratio), alpha_11=float(mixture.alpha_11),
                            alpha_22=float(mixture.alpha_22), alpha_12=float(mixture.alpha_12))
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", RuntimeWarning)
-            return float(diffusion_coefficients(m, order=order).Lambda)
+            r = diffusion_coefficients(m, order=order)
+            lam_p = float(r.D_p_star) / (x * (1.0 - x) * float(r.D_star)) if pressure \
+                else math.nan
+            return float(r.Lambda), lam_p
 
-    out = {"mole_fraction": x1, "first_sonine": lam(x1, 1), "second_sonine": lam(x1, 2),
-           f"order_{SONINE_ORDER}": lam(x1, SONINE_ORDER), "sonine_order": SONINE_ORDER,
-           "reference": "maxwellian", "converged": lam(x1, "converged")}
-    out["converged_over_window_mole_fractions"] = [lam(float(x), "converged")
-                                                   for x in x1_range]
+    keys = (("first_sonine", 1), ("second_sonine", 2), (f"order_{SONINE_ORDER}", SONINE_ORDER),
+            ("converged", "converged"))
+    at_bulk = {key: coefficients(x1, order) for key, order in keys}
+    over = [coefficients(float(x), "converged") for x in x1_range]
+    out = {"mole_fraction": x1, "first_sonine": at_bulk["first_sonine"][0],
+           "second_sonine": at_bulk["second_sonine"][0],
+           f"order_{SONINE_ORDER}": at_bulk[f"order_{SONINE_ORDER}"][0],
+           "sonine_order": SONINE_ORDER,
+           "reference": "maxwellian", "converged": at_bulk["converged"][0]}
+    out["converged_over_window_mole_fractions"] = [v[0] for v in over]
+    if pressure:
+        out["pressure_diffusion_factor"] = {
+            "definition": "Lambda_p = D_p*/(x_1 x_2 D*) (eq. 1.1 with j_1 = 0: d ln(n_1/n_2)/dz "
+                          "= -Lambda d ln T/dz - Lambda_p d ln p/dz); elastic limit "
+                          "(m_2 - m_1)/(x_1 m_1 + x_2 m_2), the barometric result",
+            **{key: v[1] for key, v in at_bulk.items()},
+            "converged_over_window_mole_fractions": [v[1] for v in over]}
     return out
 
 
@@ -337,6 +361,126 @@ def _regime(value: float, error: float, valid: bool) -> str:
     if abs(value) < 2.0 * error:
         return "undecided"
     return "BNE" if value > 0 else "RBNE"
+
+
+def predicted_slope(lam, lam_p, grad_ln_t, grad_ln_p):
+    """The Navier-Stokes slope d ln(n_1/n_2)/dz of a steady slab with no mass flux:
+    -Lambda d ln T/dz - Lambda_p d ln p/dz (eq. 1.1 with j_1 = 0, the reduced coefficients of
+    eq. 3.23; Lambda = D'*/(x_1 x_2 D*), Lambda_p = D_p*/(x_1 x_2 D*)). Without gravity
+    d ln p/dz = 0 and this is eq. (6.1); with gravity the momentum balance gives
+    d ln p/dz = -rho g/p. Least-squares slopes over a window obey the same linear relation
+    when Lambda and Lambda_p are constant over it. Any array shapes (broadcast)."""
+    return -np.asarray(lam) * np.asarray(grad_ln_t) - np.asarray(lam_p) * np.asarray(grad_ln_p)
+
+
+def _rises(value: float, error: float, valid: bool = True) -> str:
+    """Which species rises relative to the other, from the slope of ln(n_1/n_2) against z:
+    "species 1" (slope > RISES_ERRORS errors), "species 2" (< -RISES_ERRORS errors), else
+    (or for an invalid run, or a NaN) "undecided"."""
+    if not valid or not (math.isfinite(value) and math.isfinite(error)):
+        return "undecided"
+    if abs(value) <= RISES_ERRORS * error:
+        return "undecided"
+    return "species 1" if value > 0 else "species 2"
+
+
+#: the solutions whose prediction of the slope with gravity is reported
+GRAVITY_ORDERS = ("converged", "second_sonine")
+
+
+def gravity_segregation(result: SlabResult, config: SlabConfig, window, theory: dict,
+                        valid: bool = True) -> dict:
+    """The segregation of a run with gravity (docs/segregation_dsmc.md, "Gravity").
+
+    Over the bins of ``window``, on the pooled profiles, each with the correlation-widened
+    delete-one-block jackknife error of :func:`_jackknife`:
+
+    * ``slope_ln_n1_over_n2``: the least-squares slope s of ln(n_1/n_2) against z, and
+      ``rises``: species 1 rises relative to species 2 when s > RISES_ERRORS errors
+      (:func:`_rises`; "undecided" for a run that is not a result);
+    * ``gradients``: the window-mean (least-squares) slopes of ln T, ln P_zz (the kinetic
+      normal stress, which carries the weight exactly: d P_zz/dz = -rho g) and of the scalar
+      ln p = ln(nT) (reported only), and the hydrostatic -<rho g/P_zz>;
+    * ``predicted_slope[order]``: :func:`predicted_slope` with Lambda and Lambda_p of
+      ``theory`` (at the bulk x_1) and the measured gradients of ln T and ln P_zz, for the
+      converged solution and the second Sonine approximation, with the predicted
+      ``rises`` and the deviation (s - prediction)/error (the jackknife of the difference);
+    * ``zero_gravity_criterion``: the paper's criterion, the sign of Lambda alone (the
+      thermal term -Lambda d ln T/dz only, converged Lambda), and whether the pressure term
+      reverses it (``reversed_by_gravity``);
+    * ``barometric_number`` m_bar g H/T_bar (m_bar = x_1 m_1 + x_2 m_2 of the overall
+      composition, T_bar the mean wall temperature) and ``knudsen_pressure_max``, the
+      largest lambda_local abs(d ln P_zz/dz) = lambda_local rho g/P_zz along the window."""
+    mask = _window_mask(config, window)
+    z = bin_centres(config)[mask]
+    g = float(config.gravity)
+    m1, m2 = config.masses
+
+    def slope_of(key, log=True):
+        return lambda p: _slope(z, np.log(p[key][mask]) if log else p[key][mask])
+
+    def estimate(statistic):
+        est, err = _jackknife(result, config, statistic)
+        return {"value": est.value, "error": est.error, "factor": err["factor"]}
+
+    s_stat = slope_of("ln_n1_over_n2", log=False)
+    t_stat, p_stat = slope_of("T"), slope_of("p_zz")
+    slope = estimate(s_stat)
+    pooled = _pooled(result, config)
+    rho = (m1 * pooled["n_1"] + m2 * pooled["n_2"])[mask]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        hydro = -g * rho / pooled["p_zz"][mask]
+        kn_p = np.abs(hydro) / (pooled["n_1"] + pooled["n_2"])[mask]
+    out: dict = {
+        "gravity": g,
+        "barometric_number": (g * float(config.height)
+                              * (float(config.mixture.x_1) * m1 + float(config.mixture.x_2) * m2)
+                              / (0.5 * sum(config.wall_temperatures))),
+        "slope_ln_n1_over_n2": slope,
+        "rises": _rises(slope["value"], slope["error"], valid),
+        "rises_rule": f"species 1 rises relative to species 2 if the slope of ln(n1/n2) "
+                      f"against z is > {RISES_ERRORS:g} errors, species 2 if < "
+                      f"-{RISES_ERRORS:g} errors, else (or not a result) undecided",
+        "gradients": {"ln_T": estimate(t_stat), "ln_p_zz": estimate(p_stat),
+                      "ln_p_scalar": estimate(slope_of("p")),
+                      "hydrostatic_mean": float(np.mean(hydro)) if hydro.size else math.nan},
+        "knudsen_pressure_max": float(np.nanmax(kn_p)) if kn_p.size else math.nan,
+        "pressure_in_prediction": "P_zz (kinetic normal stress)",
+        "predicted_slope": {},
+    }
+    lam_p = theory.get("pressure_diffusion_factor", {})
+    for key in GRAVITY_ORDERS:
+        lam, lp = theory.get(key, math.nan), lam_p.get(key, math.nan)
+        if not (math.isfinite(lam) and math.isfinite(lp)):
+            out["predicted_slope"][key] = None
+            continue
+
+        def pred(p, lam=lam, lp=lp):
+            return float(predicted_slope(lam, lp, t_stat(p), p_stat(p)))
+
+        est = estimate(pred)
+        diff = estimate(lambda p, f=pred: s_stat(p) - f(p))
+        out["predicted_slope"][key] = {
+            "value": est["value"], "error": est["error"], "Lambda": lam, "Lambda_p": lp,
+            "thermal_term": float(-lam * t_stat(pooled)),
+            "pressure_term": float(-lp * p_stat(pooled)),
+            "rises": _rises(est["value"], est["error"]),
+            "deviation_in_errors": (diff["value"] / diff["error"] if diff["error"] > 0
+                                    else math.nan)}
+    lam0 = theory.get("converged", math.nan)
+    if math.isfinite(lam0):
+        g0 = estimate(lambda p: float(predicted_slope(lam0, 0.0, t_stat(p), 0.0)))
+        full = out["predicted_slope"].get("converged")
+        out["zero_gravity_criterion"] = {
+            "Lambda": lam0, "paper_regime": "BNE" if lam0 > 0 else "RBNE",
+            "predicted_slope": g0, "rises": _rises(g0["value"], g0["error"]),
+            "reversed_by_gravity": (bool(np.sign(full["value"]) != np.sign(g0["value"]))
+                                    if full else None),
+            "note": "the sign of Lambda alone (eq. 6.1, d p/dz = 0): the criterion of the "
+                    "paper, which has no gravity"}
+    else:
+        out["zero_gravity_criterion"] = None
+    return out
 
 
 def summarize(result: SlabResult, config: SlabConfig, window=None) -> dict:
@@ -387,14 +531,24 @@ def summarize(result: SlabResult, config: SlabConfig, window=None) -> dict:
         reasons.append("P_zz is not uniform (hydrostatic) along the window: "
                        f"relative change {momentum['relative_change_over_window']:.3g} ± "
                        f"{momentum['relative_change_error']:.2g}")
+    gravity = float(config.gravity) > 0
+    if gravity and mask.any():
+        n_win = (pooled["n_1"] + pooled["n_2"])[mask]
+        with np.errstate(invalid="ignore", divide="ignore"):
+            kn_p = float(np.nanmax(float(config.gravity) * rho / pooled["p_zz"][mask] / n_win))
+        if not (kn_p <= KNUDSEN_MAX):
+            reasons.append(f"the local Knudsen number of the pressure (lambda rho g/P_zz) "
+                           f"reaches {kn_p:.3g} in the window (> {KNUDSEN_MAX}): not a "
+                           "Navier-Stokes state")
     valid = not reasons
     x1_bulk = float(np.mean(x1)) if x1.size else math.nan
-    theory = (_theory(config.mixture, x1_bulk, [float(x1.min()), float(x1.max())])
+    theory = (_theory(config.mixture, x1_bulk, [float(x1.min()), float(x1.max())],
+                      pressure=gravity)
               if x1.size and 0 < x1_bulk < 1 else {})
     conv = theory.get("converged", math.nan)
     cfg = result.config
     n_total = float(sum(result.species_counts))
-    return {
+    out = {
         "granmix_version": __version__,
         "slab_kernel_version": SLAB_KERNEL_VERSION,
         "command": "segregation",
@@ -441,6 +595,30 @@ def summarize(result: SlabResult, config: SlabConfig, window=None) -> dict:
                  "sigma_12^(d-1)); mass m_2 = 1; temperature: that of the wall temperatures; "
                  "density n_0; time lambda sqrt(m_2/T_unit)",
     }
+    if gravity:
+        _with_gravity(out, result, config, win, mask, theory, valid)
+    return out
+
+
+def _with_gravity(out: dict, result: SlabResult, config: SlabConfig, win, mask,
+                  theory: dict, valid: bool) -> None:
+    """The summary of a run with gravity: the ``gravity`` block (:func:`gravity_segregation`)
+    after ``regime``; the fit of Lambda labelled as what it is then (it holds the pressure
+    term of eq. 1.1), ``regime`` and the deviation from the converged Lambda withdrawn."""
+    lam = out["thermal_diffusion_factor"]
+    lam["is_thermal_diffusion_factor"] = False
+    lam["note"] = ("with gravity this fit, -d ln(n1/n2)/d ln T, is not the thermal diffusion "
+                   "factor: eq. (6.1) assumes d p/dz = 0, and the pressure gradient -rho g "
+                   "adds -Lambda_p d ln p/dz to the slope; compare gravity.slope_ln_n1_over_n2 "
+                   "with gravity.predicted_slope")
+    out["regime"] = "not applicable (gravity): see gravity.rises"
+    out["deviation_from_converged_in_errors"] = math.nan
+    block = (gravity_segregation(result, config, win, theory, valid)
+             if mask.sum() >= 2 and theory else None)
+    items = list(out.items())
+    at = [k for k, _ in items].index("regime_convention") + 1
+    out.clear()
+    out.update(items[:at] + [("gravity", block)] + items[at:])
 
 
 def profile_rows(result: SlabResult, config: SlabConfig) -> list[dict]:
