@@ -3,6 +3,7 @@
 Usage:
     .venv/bin/python tools/slab_table.py RUN_DIR [RUN_DIR ...] [--format granular|elastic]
         [--window-margin M] [--no-converged] [--mean]
+    .venv/bin/python tools/slab_table.py RUN_DIR [RUN_DIR ...] --format gravity
 
 Each RUN_DIR holds the result.json (and, for --window-margin, the checkpoint.npz) of one run.
 A row (columns of the docs' "Elastic validation" or "Granular slabs" table, :data:`FORMATS`):
@@ -12,6 +13,14 @@ the run's parameters, the window, bulk x_1, the bulk T range, Lambda DSMC with i
 granmix.diffusion_coefficients(order="converged"), seconds a point) at the bulk x_1,
 (Lambda - converged)/error, the largest Kn_T and Kn_x along the window, the status, the
 collisions per particle and the wall time of the run.
+
+``--format gravity`` (runs with ``--gravity``, docs "Gravity"): every run re-evaluated from
+its stored block sums by the current code; the slope s = d ln(n_1/n_2)/dz (in 10^-3 per mean
+free path) with its error, which species rises (1, 2 or undecided), the converged
+prediction -Lambda d ln T/dz - Lambda_p d ln P_zz/dz with its thermal and pressure terms and
+the species it lifts, (s - prediction)/error, the second-Sonine prediction with its
+deviation, the paper's g = 0 criterion (sign of Lambda: BNE/RBNE and the species it lifts,
+"reversed" where gravity reverses it), the largest Kn_T, Kn_x, Kn_p = lambda rho g/P_zz.
 
 ``--no-converged``: no converged column (and (Lambda - Lambda[6])/error in the deviation
 column), for speed: the converged solution takes seconds a point on an idle core.
@@ -42,6 +51,11 @@ FORMATS = {
     "granular": ("mixture", "α (11, 22, 12)", "walls", "thermostat", "seed", "bulk x₁",
                  "bulk T", "Λ DSMC (error factor)", "Λ[1]", "Λ[2]", "Λ[6]", "Λ converged",
                  "(Λ − Λ_conv)/err", "Kn_T, Kn_x max", "status", "wall time"),
+    # runs with gravity (docs "Gravity"): the slope s = d ln(n1/n2)/dz against its prediction
+    "gravity": ("mixture", "α", "walls", "thermostat", "g", "m̄gH/T̄", "seed", "bulk x₁",
+                "bulk T", "s DSMC (error factor)", "rises", "s conv (thermal + pressure)",
+                "(s − s_conv)/err", "s[2]", "g = 0 criterion", "Kn_T, Kn_x, Kn_p max",
+                "status", "wall time"),
 }
 
 
@@ -64,8 +78,9 @@ def theory(cfg: dict, x1: float, converged: bool = True) -> dict:
     return out
 
 
-def resummarize(run_dir: Path, margin: float) -> dict:
-    """The summary of a finished run with the window [margin, H - margin]."""
+def resummarize(run_dir: Path, margin: float | None) -> dict:
+    """The summary of a finished run with the window [margin, H - margin] (None: the run's
+    own rule), by the current code (a run with gravity then gets its ``gravity`` block)."""
     from granmix.dsmc.segregation import summarize
     from granmix.dsmc.slab import SlabConfig, run_slab
 
@@ -81,7 +96,7 @@ def resummarize(run_dir: Path, margin: float) -> dict:
                         **{k: cfg[k] for k in keys if k in cfg})
     result = run_slab(config, checkpoint=str(run_dir / "checkpoint.npz"), resume=True)
     h = float(config.height)
-    return summarize(result, config, (margin, h - margin))
+    return summarize(result, config, None if margin is None else (margin, h - margin))
 
 
 def _g(v: float, digits: int = 3) -> str:
@@ -130,6 +145,46 @@ def cells(run_dir: Path, summary: dict, converged: bool = True) -> dict:
         "coll./particle": f"{summary['run_length']['collisions_per_particle']:.0f}",
         "status": summary["status"],
         "wall time": f"{_g(wall, 3)} s",
+        **_gravity_cells(summary),
+    }
+
+
+def _gravity_cells(summary: dict) -> dict:
+    """The columns of the gravity format (empty for a run without a ``gravity`` block)."""
+    grav = summary.get("gravity")
+    if not grav:
+        return {}
+    cfg = summary["config"]
+    m = cfg["mixture"]
+    kn = summary["knudsen"]
+    s = grav["slope_ln_n1_over_n2"]
+    conv = grav["predicted_slope"].get("converged") or {}
+    second = grav["predicted_slope"].get("second_sonine") or {}
+    g0 = grav.get("zero_gravity_criterion") or {}
+    short = {"species 1": "1", "species 2": "2", "undecided": "undecided"}
+
+    def e(v):  # slopes in units of 1e-3 per mean free path
+        return f"{1e3 * v:+.2f}"
+
+    return {
+        "α": (f"{m['alpha_11']:g}" if m["alpha_11"] == m["alpha_22"] == m["alpha_12"] else
+              f"{m['alpha_11']:g}, {m['alpha_22']:g}, {m['alpha_12']:g}"),
+        "g": f"{grav['gravity']:g}", "m̄gH/T̄": f"{grav['barometric_number']:.2f}",
+        "s DSMC (error factor)": (f"**{e(s['value'])} ± {1e3 * s['error']:.2f}** "
+                                  f"(×{s['factor']:.2f})"),
+        "rises": short.get(grav["rises"], grav["rises"]),
+        "s conv (thermal + pressure)": (f"{e(conv['value'])} ({e(conv['thermal_term'])} "
+                                        f"{e(conv['pressure_term'])}) → "
+                                        f"{short[conv['rises']]}" if conv else "—"),
+        "(s − s_conv)/err": f"{conv['deviation_in_errors']:+.1f}" if conv else "—",
+        "s[2]": (f"{e(second['value'])} ({second['deviation_in_errors']:+.1f})"
+                 if second else "—"),
+        "g = 0 criterion": (f"{g0['paper_regime']} → {short[g0['rises']]}"
+                            + (" (reversed)" if g0["reversed_by_gravity"] else "")
+                            if g0 else "—"),
+        "Kn_T, Kn_x, Kn_p max": (f"{kn['temperature_max']:.3f}, "
+                                 f"{kn['mole_fraction_max']:.4f}, "
+                                 f"{grav['knudsen_pressure_max']:.3f}"),
     }
 
 
@@ -148,7 +203,8 @@ def main(argv=None) -> None:
     print("|" + "---|" * len(columns))
     values = []
     for d in args.runs:
-        summary = (resummarize(d, args.window_margin) if args.window_margin is not None
+        summary = (resummarize(d, args.window_margin)
+                   if args.window_margin is not None or args.format == "gravity"
                    else json.loads((d / "result.json").read_text()))
         row = cells(d, summary, not args.no_converged)
         print("| " + " | ".join(row[c] for c in columns) + " |", flush=True)

@@ -51,3 +51,32 @@ def test_a_row_has_the_runs_numbers_and_the_theory_at_the_bulk_mole_fraction(tmp
     assert row["Λ converged"] == "—"
     assert row["walls"] == "2/1" and row["thermostat"] == "1.5" and row["seed"] == "61"
     assert row["wall time"] == "218 s"
+
+
+def test_a_gravity_row_has_the_slope_its_prediction_and_the_zero_gravity_criterion(tmp_path):
+    tool = _tool()
+    summary = _summary()
+    summary["gravity"] = {
+        "gravity": 0.03, "barometric_number": 0.75,
+        "slope_ln_n1_over_n2": {"value": -0.0123, "error": 0.0004, "factor": 1.2},
+        "rises": "species 2", "knudsen_pressure_max": 0.021,
+        "predicted_slope": {
+            "converged": {"value": -0.0130, "error": 0.0003, "thermal_term": 0.0187,
+                          "pressure_term": -0.0317, "rises": "species 2",
+                          "deviation_in_errors": 1.4},
+            "second_sonine": {"value": -0.0141, "error": 0.0003, "thermal_term": 0.0176,
+                              "pressure_term": -0.0317, "rises": "species 2",
+                              "deviation_in_errors": 3.6}},
+        "zero_gravity_criterion": {"paper_regime": "BNE", "rises": "species 1",
+                                   "reversed_by_gravity": True}}
+    (tmp_path / "result.json").write_text(json.dumps(summary))
+    row = tool.cells(tmp_path, summary, converged=False)
+    assert set(tool.FORMATS["gravity"]) <= set(row)
+    assert row["s DSMC (error factor)"] == "**-12.30 ± 0.40** (×1.20)"
+    assert row["rises"] == "2" and row["g"] == "0.03" and row["m̄gH/T̄"] == "0.75"
+    assert row["s conv (thermal + pressure)"] == "-13.00 (+18.70 -31.70) → 2"
+    assert row["(s − s_conv)/err"] == "+1.4" and row["s[2]"] == "-14.10 (+3.6)"
+    assert row["g = 0 criterion"] == "BNE → 1 (reversed)"
+    assert row["Kn_T, Kn_x, Kn_p max"] == "0.019, 0.0043, 0.021"
+    # a run without gravity has none of these columns
+    assert "rises" not in tool.cells(tmp_path, _summary(), converged=False)
