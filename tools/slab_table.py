@@ -15,7 +15,8 @@ granmix.diffusion_coefficients(order="converged"), seconds a point) at the bulk 
 collisions per particle and the wall time of the run.
 
 ``--format gravity`` (runs with ``--gravity``, docs "Gravity"): every run re-evaluated from
-its stored block sums by the current code; the slope s = d ln(n_1/n_2)/dz (in 10^-3 per mean
+its stored block sums by the current code (a run without gravity gets the same columns, its
+prediction the thermal term alone); the slope s = d ln(n_1/n_2)/dz (in 10^-3 per mean
 free path) with its error, which species rises (1, 2 or undecided), the converged
 prediction -Lambda d ln T/dz - Lambda_p d ln P_zz/dz with its thermal and pressure terms and
 the species it lifts, (s - prediction)/error, the second-Sonine prediction with its
@@ -78,9 +79,10 @@ def theory(cfg: dict, x1: float, converged: bool = True) -> dict:
     return out
 
 
-def resummarize(run_dir: Path, margin: float | None) -> dict:
+def resummarize(run_dir: Path, margin: float | None, gravity_block: bool | None = None) -> dict:
     """The summary of a finished run with the window [margin, H - margin] (None: the run's
-    own rule), by the current code (a run with gravity then gets its ``gravity`` block)."""
+    own rule), by the current code (a run with gravity then gets its ``gravity`` block;
+    ``gravity_block=True``: a run without gravity too, :func:`summarize`)."""
     from granmix.dsmc.segregation import summarize
     from granmix.dsmc.slab import SlabConfig, run_slab
 
@@ -96,7 +98,8 @@ def resummarize(run_dir: Path, margin: float | None) -> dict:
                         **{k: cfg[k] for k in keys if k in cfg})
     result = run_slab(config, checkpoint=str(run_dir / "checkpoint.npz"), resume=True)
     h = float(config.height)
-    return summarize(result, config, None if margin is None else (margin, h - margin))
+    return summarize(result, config, None if margin is None else (margin, h - margin),
+                     gravity_block=gravity_block)
 
 
 def _g(v: float, digits: int = 3) -> str:
@@ -203,7 +206,7 @@ def main(argv=None) -> None:
     print("|" + "---|" * len(columns))
     values = []
     for d in args.runs:
-        summary = (resummarize(d, args.window_margin)
+        summary = (resummarize(d, args.window_margin, args.format == "gravity" or None)
                    if args.window_margin is not None or args.format == "gravity"
                    else json.loads((d / "result.json").read_text()))
         row = cells(d, summary, not args.no_converged)

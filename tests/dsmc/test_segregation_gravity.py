@@ -159,3 +159,16 @@ def test_summary_with_gravity_labels_the_lambda_fit_and_holds_the_gravity_block(
     assert lam["is_thermal_diffusion_factor"] is False and "not the thermal" in lam["note"]
     assert out["regime"].startswith("not applicable")
     assert math.isnan(out["deviation_from_converged_in_errors"])
+
+
+def test_the_gravity_block_of_a_run_without_gravity_on_request(fast_theory):
+    """``gravity_block=True`` (the g = 0 row of the gravity table): the block is there, Lambda
+    keeps its meaning (no note, the regime and the deviation as without the block)."""
+    res, cfg = _synthetic(0.01, gravity=0.0, p_slope=0.0)
+    plain = seg.summarize(res, cfg)
+    out = seg.summarize(res, cfg, gravity_block=True)
+    assert out["gravity"]["gravity"] == 0.0 and out["gravity"]["barometric_number"] == 0.0
+    assert out["regime"] == plain["regime"]
+    assert out["thermal_diffusion_factor"] == plain["thermal_diffusion_factor"]
+    assert out["deviation_from_converged_in_errors"] == \
+        plain["deviation_from_converged_in_errors"]

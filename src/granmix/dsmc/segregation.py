@@ -483,8 +483,13 @@ def gravity_segregation(result: SlabResult, config: SlabConfig, window, theory: 
     return out
 
 
-def summarize(result: SlabResult, config: SlabConfig, window=None) -> dict:
-    """Lambda, diagnostics, theory and run information of a slab run (pure, no I/O)."""
+def summarize(result: SlabResult, config: SlabConfig, window=None,
+              gravity_block: bool | None = None) -> dict:
+    """Lambda, diagnostics, theory and run information of a slab run (pure, no I/O).
+    With gravity (g > 0) also the ``gravity`` block of :func:`gravity_segregation`, and the
+    fit of Lambda is labelled as not the thermal diffusion factor; ``gravity_block=True``
+    adds the block to a run without gravity too (the g = 0 row of a gravity table: the
+    prediction is then the thermal term alone), without relabelling anything."""
     pooled = _pooled(result, config)
     win = bulk_window(pooled, config, window)
     mask = _window_mask(config, win)
@@ -532,6 +537,7 @@ def summarize(result: SlabResult, config: SlabConfig, window=None) -> dict:
                        f"relative change {momentum['relative_change_over_window']:.3g} ± "
                        f"{momentum['relative_change_error']:.2g}")
     gravity = float(config.gravity) > 0
+    block = gravity if gravity_block is None else bool(gravity_block)
     if gravity and mask.any():
         n_win = (pooled["n_1"] + pooled["n_2"])[mask]
         with np.errstate(invalid="ignore", divide="ignore"):
@@ -543,7 +549,7 @@ def summarize(result: SlabResult, config: SlabConfig, window=None) -> dict:
     valid = not reasons
     x1_bulk = float(np.mean(x1)) if x1.size else math.nan
     theory = (_theory(config.mixture, x1_bulk, [float(x1.min()), float(x1.max())],
-                      pressure=gravity)
+                      pressure=block)
               if x1.size and 0 < x1_bulk < 1 else {})
     conv = theory.get("converged", math.nan)
     cfg = result.config
@@ -595,7 +601,7 @@ def summarize(result: SlabResult, config: SlabConfig, window=None) -> dict:
                  "sigma_12^(d-1)); mass m_2 = 1; temperature: that of the wall temperatures; "
                  "density n_0; time lambda sqrt(m_2/T_unit)",
     }
-    if gravity:
+    if block:
         _with_gravity(out, result, config, win, mask, theory, valid)
     return out
 
@@ -603,16 +609,18 @@ def summarize(result: SlabResult, config: SlabConfig, window=None) -> dict:
 def _with_gravity(out: dict, result: SlabResult, config: SlabConfig, win, mask,
                   theory: dict, valid: bool) -> None:
     """The summary of a run with gravity: the ``gravity`` block (:func:`gravity_segregation`)
-    after ``regime``; the fit of Lambda labelled as what it is then (it holds the pressure
-    term of eq. 1.1), ``regime`` and the deviation from the converged Lambda withdrawn."""
-    lam = out["thermal_diffusion_factor"]
-    lam["is_thermal_diffusion_factor"] = False
-    lam["note"] = ("with gravity this fit, -d ln(n1/n2)/d ln T, is not the thermal diffusion "
-                   "factor: eq. (6.1) assumes d p/dz = 0, and the pressure gradient -rho g "
-                   "adds -Lambda_p d ln p/dz to the slope; compare gravity.slope_ln_n1_over_n2 "
-                   "with gravity.predicted_slope")
-    out["regime"] = "not applicable (gravity): see gravity.rises"
-    out["deviation_from_converged_in_errors"] = math.nan
+    after ``regime``; for g > 0 the fit of Lambda labelled as what it is then (it holds the
+    pressure term of eq. 1.1), ``regime`` and the deviation from the converged Lambda
+    withdrawn."""
+    if float(config.gravity) > 0:
+        lam = out["thermal_diffusion_factor"]
+        lam["is_thermal_diffusion_factor"] = False
+        lam["note"] = ("with gravity this fit, -d ln(n1/n2)/d ln T, is not the thermal "
+                       "diffusion factor: eq. (6.1) assumes d p/dz = 0, and the pressure "
+                       "gradient -rho g adds -Lambda_p d ln p/dz to the slope; compare "
+                       "gravity.slope_ln_n1_over_n2 with gravity.predicted_slope")
+        out["regime"] = "not applicable (gravity): see gravity.rises"
+        out["deviation_from_converged_in_errors"] = math.nan
     block = (gravity_segregation(result, config, win, theory, valid)
              if mask.sum() >= 2 and theory else None)
     items = list(out.items())
