@@ -291,40 +291,65 @@ def _pair(name: str, text: str) -> tuple[float, float]:
         raise click.BadParameter(f"{name} must be two numbers A,B, got {text!r}") from None
 
 
+def _slab_options(f):
+    """The slab settings of ``dsmc segregation`` and ``dsmc segregation-map``."""
+    options = [
+        click.option("--wall-temperatures", default="1.5,1", show_default=True,
+                     metavar="T_BOTTOM,T_TOP",
+                     help="Temperatures of the plates at z = 0 and z = H."),
+        click.option("--height", type=float, default=20.0, show_default=True,
+                     help="H in mean free paths at the mean density, lambda = 1/(sqrt(2) pi "
+                          "n sigma_12^2) (d = 3), 1/(2 sqrt(2) n sigma_12) (d = 2)."),
+        click.option("--gravity", type=float, default=0.0, show_default=True,
+                     help="Acceleration g along -z, in units T/(m_2 lambda)."),
+        click.option("--walls", type=click.Choice(WALLS), default="diffuse",
+                     show_default=True,
+                     help="diffuse: thermal walls; specular: elastic reflection."),
+        click.option("--thermostat-temperature", type=float, default=None, metavar="T_TH",
+                     help="Bulk white-noise thermostat whose strength per species balances "
+                          "the homogeneous cooling at the mean density and temperature T_TH "
+                          "(needs alpha < 1; docs/segregation_dsmc.md) [default: none]."),
+        click.option("--particles", type=int, default=20_000, show_default=True,
+                     help="Simulated particles (both species)."),
+        click.option("--time-step", type=float, default=None,
+                     help="Delta t [default: 0.2 of the shortest local mean free time]."),
+        click.option("--cell-width", type=float, default=None,
+                     help="Delta z in mean free paths [default: 0.25 of the shortest local "
+                          "one]."),
+        click.option("--bins", type=int, default=None,
+                     help="Sampling bins across H [default: 2 per mean free path]."),
+        click.option("--transient", type=float, default=None,
+                     help="Time discarded before the blocks [default: 5 diffusion times "
+                          "H^2/(pi^2 D_12)]."),
+        click.option("--blocks", type=int, default=20, show_default=True,
+                     help="Measurement blocks (>= 10 for block error bars)."),
+        click.option("--block-length", type=float, default=None,
+                     help="Block length [default: 2 diffusion times]."),
+        click.option("--seed", type=int, default=0, show_default=True),
+    ]
+    for option in reversed(options):
+        f = option(f)
+    return f
+
+
+def _slab_config(mix, wall_temperatures, height, gravity, walls, thermostat_temperature,
+                 particles, time_step, cell_width, bins, transient, blocks, block_length,
+                 seed):
+    from ..dsmc.slab import SlabConfig
+
+    return SlabConfig(mix, _pair("--wall-temperatures", wall_temperatures), height=height,
+                      particles=particles, gravity=gravity, walls=walls,
+                      time_step=time_step, cell_width=cell_width, bins=bins,
+                      transient=transient, blocks=blocks, block_length=block_length,
+                      seed=seed, thermostat_temperature=thermostat_temperature)
+
+
 @click.command(name="segregation")
 @memory_option
-@click.option("--wall-temperatures", default="1.5,1", show_default=True,
-              metavar="T_BOTTOM,T_TOP", help="Temperatures of the plates at z = 0 and z = H.")
-@click.option("--height", type=float, default=20.0, show_default=True,
-              help="H in mean free paths at the mean density, lambda = 1/(sqrt(2) pi n "
-                   "sigma_12^2) (d = 3), 1/(2 sqrt(2) n sigma_12) (d = 2).")
-@click.option("--gravity", type=float, default=0.0, show_default=True,
-              help="Acceleration g along -z, in units T/(m_2 lambda).")
-@click.option("--walls", type=click.Choice(WALLS), default="diffuse", show_default=True,
-              help="diffuse: thermal walls; specular: elastic reflection.")
-@click.option("--thermostat-temperature", type=float, default=None, metavar="T_TH",
-              help="Bulk white-noise thermostat whose strength per species balances the "
-                   "homogeneous cooling at the mean density and temperature T_TH (needs "
-                   "alpha < 1; docs/segregation_dsmc.md) [default: none].")
-@click.option("--particles", type=int, default=20_000, show_default=True,
-              help="Simulated particles (both species).")
-@click.option("--time-step", type=float, default=None,
-              help="Delta t [default: 0.2 of the shortest local mean free time].")
-@click.option("--cell-width", type=float, default=None,
-              help="Delta z in mean free paths [default: 0.25 of the shortest local one].")
-@click.option("--bins", type=int, default=None,
-              help="Sampling bins across H [default: 2 per mean free path].")
-@click.option("--transient", type=float, default=None,
-              help="Time discarded before the blocks [default: 5 diffusion times H^2/(pi^2 "
-                   "D_12)].")
-@click.option("--blocks", type=int, default=20, show_default=True,
-              help="Measurement blocks (>= 10 for block error bars).")
-@click.option("--block-length", type=float, default=None,
-              help="Block length [default: 2 diffusion times].")
+@_slab_options
 @click.option("--window", default=None, metavar="Z_LO,Z_HI",
               help="Fit window in mean free paths [default: 3 local mean free paths from "
                    "each plate left out].")
-@click.option("--seed", type=int, default=0, show_default=True)
 @click.option("--out", type=click.Path(file_okay=False), default=None,
               help="Output directory (default results/dsmc/segregation).")
 @click.option("--resume", is_flag=True, help="Continue an interrupted run.")
@@ -345,15 +370,12 @@ def segregation(ctx, wall_temperatures, height, gravity, walls, thermostat_tempe
     )
 
     from ..dsmc.segregation import run_segregation
-    from ..dsmc.slab import SlabConfig
 
     out_dir = Path(out) if out else Path("results") / "dsmc" / "segregation"
     mix = single_mixture_from_options(options, "dsmc segregation")
-    config = SlabConfig(mix, _pair("--wall-temperatures", wall_temperatures), height=height,
-                        particles=particles, gravity=gravity, walls=walls,
-                        time_step=time_step, cell_width=cell_width, bins=bins,
-                        transient=transient, blocks=blocks, block_length=block_length,
-                        seed=seed, thermostat_temperature=thermostat_temperature)
+    config = _slab_config(mix, wall_temperatures, height, gravity, walls,
+                          thermostat_temperature, particles, time_step, cell_width, bins,
+                          transient, blocks, block_length, seed)
     win = _pair("--window", window) if window is not None else None
     if win is not None and not (0 <= win[0] < win[1] <= height):
         raise ParameterError(f"--window must satisfy 0 <= Z_LO < Z_HI <= H = {height:g}, "
@@ -377,6 +399,64 @@ def segregation(ctx, wall_temperatures, height, gravity, walls, thermostat_tempe
     _print_segregation(summary)
     click.echo(f"wrote {out_dir / 'result.json'} and {out_dir / 'profiles.csv'}")
     _exit_unless(ctx, summary, "steady", "NOT A RESULT — Lambda above is not a measurement:")
+
+
+@click.command(name="segregation-map")
+@memory_option
+@_slab_options
+@click.option("--out", type=click.Path(file_okay=False), default=None,
+              help="Output directory, one folder per point (default "
+                   "results/dsmc/segregation-map); an existing one is resumed point by point.")
+@click.option("--workers", type=int, default=None,
+              help=f"Processes (default: all cores, {default_workers()}).")
+@click.option("--scheduler", type=str, default=None,
+              help="Address of a Dask distributed scheduler (tcp://host:port).")
+@click.option("--local-cluster", is_flag=True, help="Run the points on a Dask LocalCluster.")
+@click.option("--quiet", is_flag=True, help="No per-point lines.")
+@mixture_options
+@click.pass_context
+def segregation_map(ctx, wall_temperatures, height, gravity, walls, thermostat_temperature,
+                    particles, time_step, cell_width, bins, transient, blocks, block_length,
+                    seed, out, workers, scheduler, local_cluster, quiet, **options):
+    """A slab run at every point of the mixture grid (e.g. --diameter-ratio 1:5:6
+    --mass-ratio 0.5,1,2,4,8,16 for the map of Fig. 14): which regime (BNE, RBNE) each gives,
+    against the sign of Lambda in each approximation (docs/segregation_dsmc.md)."""
+    from ..dsmc.segregation import SONINE_ORDER
+    from ..dsmc.segregation_map import run_segregation_map
+    from .options import mixture_from_options
+
+    out_dir = Path(out) if out else Path("results") / "dsmc" / "segregation-map"
+    mixtures = mixture_from_options(options)
+    base = _slab_config(mixtures[0], wall_temperatures, height, gravity, walls,
+                        thermostat_temperature, particles, time_step, cell_width, bins,
+                        transient, blocks, block_length, seed)
+
+    def on_point(done, total, row):
+        if not quiet:
+            lam = f"{row['Lambda']:.4g} ± {row['Lambda_error']:.2g}"
+            click.echo(f"[{done}/{total}] m1/m2 = {row['mass_ratio']:g}, sigma1/sigma2 = "
+                       f"{row['diameter_ratio']:g}, x1 = {row['mole_fraction']:g}, alpha = "
+                       f"{row['alpha_11']:g}/{row['alpha_22']:g}/{row['alpha_12']:g}: Lambda "
+                       f"{lam}, {row['regime']} ({row['status']}); converged "
+                       f"{row['Lambda_converged']:.4g}")
+
+    try:
+        result = run_segregation_map(base, mixtures, out_dir, workers=workers,
+                                     scheduler=scheduler, local_cluster=local_cluster,
+                                     on_point=on_point)
+    except KeyboardInterrupt:
+        click.echo(f"interrupted; finished points are in {out_dir}, continue with the same "
+                   "options", err=True)
+        ctx.exit(130)
+    agree = result["sign_agreement"]
+    click.echo(f"{agree['decided_points']} of {agree['points']} points decided (BNE or RBNE)")
+    for key, name in (("first_sonine", "first Sonine"), ("second_sonine", "second Sonine"),
+                      (f"order_{SONINE_ORDER}", f"order-{SONINE_ORDER} Sonine"),
+                      ("converged", "converged solution")):
+        a = agree[key]
+        click.echo(f"  sign agreement, {name}: {a['agree']} of {a['decided']}"
+                   + (f" (undefined at {a['undefined']})" if a["undefined"] else ""))
+    click.echo(f"wrote {out_dir / 'map.json'} and {out_dir / 'map.csv'}")
 
 
 def _exit_unless(ctx, summary: dict, status: str, headline: str) -> None:
@@ -449,3 +529,4 @@ def _print_segregation(summary: dict) -> None:
 for _name in COMMANDS:
     dsmc.add_command(_make_command(_name))
 dsmc.add_command(segregation)
+dsmc.add_command(segregation_map)

@@ -19,11 +19,13 @@ import os
 import queue as _queue
 from collections.abc import Callable, Sequence
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from contextlib import contextmanager
 from multiprocessing import get_context
+from typing import Any
 
 from .run import ReplicaResult, RunConfig, run_replica
 
-__all__ = ["run_replicas", "default_workers"]
+__all__ = ["run_replicas", "run_tasks", "default_workers"]
 
 Progress = Callable[[int, int, int], None]  # (replica, done, total)
 
@@ -106,8 +108,11 @@ def _drain(q, progress: Progress | None) -> None:
             progress(*msg)
 
 
-def _run_dask(config, replicas, checkpoints, resume, workers, scheduler, progress, on_result):
-    from distributed import Client, LocalCluster, as_completed
+@contextmanager
+def _dask_client(scheduler: str | None, workers: int):
+    """A Dask client of the scheduler at ``scheduler``, or of a local cluster of ``workers``
+    single-threaded worker processes; closed (with the cluster) on exit."""
+    from distributed import Client, LocalCluster
 
     cluster = None
     if scheduler is not None:
@@ -116,8 +121,19 @@ def _run_dask(config, replicas, checkpoints, resume, workers, scheduler, progres
         cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
                                dashboard_address=None)
         client = Client(cluster)
-    results: dict[int, ReplicaResult] = {}
     try:
+        yield client
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
+
+
+def _run_dask(config, replicas, checkpoints, resume, workers, scheduler, progress, on_result):
+    from distributed import as_completed
+
+    results: dict[int, ReplicaResult] = {}
+    with _dask_client(scheduler, workers) as client:
         futs = [client.submit(_task, config, r, cp, resume, None, key=f"dsmc-replica-{r}-"
                               f"{config.fingerprint()}", pure=False)
                 for r, cp in zip(replicas, checkpoints)]
@@ -130,8 +146,51 @@ def _run_dask(config, replicas, checkpoints, resume, workers, scheduler, progres
                 progress(index[f.key], total, total)
             if on_result:
                 on_result(res)
-    finally:
-        client.close()
-        if cluster is not None:
-            cluster.close()
     return [results[r] for r in replicas]
+
+
+def run_tasks(task: Callable, arguments: Sequence[tuple], *, workers: int | None = None,
+              scheduler: str | None = None, local_cluster: bool = False,
+              keys: Sequence[str] | None = None,
+              on_result: Callable[[int, Any], None] | None = None) -> list:
+    """``[task(*a) for a in arguments]`` on the executors of :func:`run_replicas` (a local
+    process pool, a Dask scheduler or a local Dask cluster; in this process for one worker or
+    one task). ``task`` must be a module-level function and its arguments picklable.
+    ``on_result(k, result)`` is called as each task finishes; the results come back in the
+    order of ``arguments``. ``keys``: the Dask task keys (unique; default by position)."""
+    arguments = list(arguments)
+    workers = default_workers() if workers is None else int(workers)
+    if workers < 1:
+        raise ValueError(f"workers must be >= 1, got {workers}")
+    results: dict[int, Any] = {}
+
+    def done(k: int, res) -> None:
+        results[k] = res
+        if on_result:
+            on_result(k, res)
+
+    if scheduler is not None or local_cluster:
+        from distributed import as_completed
+
+        names = list(keys) if keys is not None else [f"granmix-task-{k}" for k in
+                                                     range(len(arguments))]
+        with _dask_client(scheduler, workers) as client:
+            futs = [client.submit(task, *a, key=name, pure=False)
+                    for a, name in zip(arguments, names)]
+            index = {f.key: k for k, f in enumerate(futs)}
+            for f in as_completed(futs):
+                done(index[f.key], f.result())
+    elif workers == 1 or len(arguments) <= 1:
+        for k, a in enumerate(arguments):
+            done(k, task(*a))
+    else:
+        ctx = get_context("spawn")
+        with ProcessPoolExecutor(max_workers=min(workers, len(arguments)),
+                                 mp_context=ctx) as ex:
+            submitted = {ex.submit(task, *a): k for k, a in enumerate(arguments)}
+            pending = set(submitted)
+            while pending:
+                finished, pending = wait(pending, timeout=0.25, return_when=FIRST_COMPLETED)
+                for f in finished:
+                    done(submitted[f], f.result())
+    return [results[k] for k in range(len(arguments))]
