@@ -107,3 +107,34 @@ def test_segregation_map_refuses_bad_input_in_one_line(tmp_path, capsys):
     assert code != 0
     err = capsys.readouterr().err
     assert "mass" in err and "Traceback" not in err
+
+
+def test_the_map_table_tool_draws_the_grid_and_the_agreement(tmp_path):
+    """tools/segregation_map_table.py on a synthetic map.json: mass ratio down, diameter
+    ratio across, the regime letter and the theory signs, the agreement line."""
+    import importlib.util
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[2]
+    spec = importlib.util.spec_from_file_location(
+        "segregation_map_table", root / "tools" / "segregation_map_table.py")
+    tool = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(tool)
+
+    def point(m, s, lam, regime, conv):
+        return {"mass_ratio": m, "diameter_ratio": s, "Lambda": lam, "Lambda_error": 0.01,
+                "status": "steady", "regime": regime, "Lambda_first_sonine": -0.01,
+                "Lambda_second_sonine": conv, "Lambda_converged": conv,
+                "Lambda_order_6": conv}
+
+    rows = [point(0.5, 2.0, -0.1, "RBNE", -0.09), point(2.0, 2.0, 0.2, "BNE", 0.15),
+            point(0.5, 3.0, 0.005, "undecided", math.nan)]
+    (tmp_path / "map.json").write_text(json.dumps(
+        {"points": rows, "sign_agreement": sm.sign_agreement(rows)}))
+    text = tool.table(tmp_path)
+    lines = text.splitlines()
+    assert lines[0] == "| m₁/m₂ \\ σ₁/σ₂ | 2 | 3 |"
+    assert lines[2].startswith("| 0.5 | -0.100 ± 0.010 **R** (−−−) | 0.005 ± 0.010 **u** (−??)")
+    assert lines[3].startswith("| 2 | 0.200 ± 0.010 **B** (−++) |")
+    assert "2 of 3 points decided" in text and "first Sonine 1 of 2" in text
+    assert "converged 2 of 2" in text
