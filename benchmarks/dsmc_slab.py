@@ -1,0 +1,118 @@
+"""Speed of the slab DSMC (issue 12, item 8; prints figures and ratios, never fails).
+
+1. Collisions per second of the slab (the whole step: free flight with the walls, cell sort,
+   collisions, sampling; `granmix.dsmc.slab.run_slab`) and of the homogeneous kernel
+   (`granmix.dsmc.run.advance`) at the same N, mixture and alpha, in the same run, one core
+   each (NUMBA_NUM_THREADS = 1), and their ratio. Issue 12's goal: the slab >= 50 % of the
+   homogeneous rate.
+2. Wall time for Lambda to 2 % standard error at x_1 = 0.5, m_1/m_2 = 2, alpha = 0.9 on
+   2 cores: two independent slab runs (seeds 1, 2; walls 3/1, thermostat T_TH = 2, H = 20,
+   N = 40000, the set-up of the granular tables of docs/segregation_dsmc.md) in parallel,
+   their weighted mean and its error, and the time the same two runs would need for 2 %: the
+   transient is a fixed cost, the measuring time scales as (error / (0.02 Lambda))^2.
+   Issue 12's goal: under 10 minutes.
+
+Usage: python benchmarks/dsmc_slab.py [--particles 40000] [--blocks 20] [--quick]
+"""
+
+from __future__ import annotations
+
+import os
+
+os.environ.setdefault("NUMBA_NUM_THREADS", "1")
+
+import argparse
+import math
+import time
+
+import numpy as np
+
+from granmix import Mixture
+from granmix.dsmc.parallel import run_tasks
+from granmix.dsmc.run import RunConfig, advance, build_system, start_block
+from granmix.dsmc.segregation import summarize
+from granmix.dsmc.slab import SlabConfig, run_slab
+
+
+def homogeneous_rate(mix: Mixture, particles: int, reduced_time: float) -> float:
+    """Collisions/s of the homogeneous kernel on ``particles`` particles of ``mix``."""
+    sysm = build_system(RunConfig(mix, particles=particles), np.random.default_rng(1))
+    start_block(sysm)
+    advance(sysm, 1e-3)  # compile / warm up
+    c0 = sysm.counts.copy()
+    t0 = time.perf_counter()
+    advance(sysm, sysm.clock[1] + reduced_time)
+    dt = time.perf_counter() - t0
+    return float((sysm.counts - c0)[0]) / dt
+
+
+def slab_rate(config: SlabConfig) -> tuple[float, float, int]:
+    """Collisions/s of a whole slab run (its wall time, its collisions)."""
+    t0 = time.perf_counter()
+    result = run_slab(config)
+    dt = time.perf_counter() - t0
+    return result.collisions / dt, dt, int(result.collisions)
+
+
+def _timed_lambda(config: SlabConfig) -> tuple[float, float, float, float]:
+    """(Lambda, error, wall time, transient share of the steps) of one slab run."""
+    t0 = time.perf_counter()
+    result = run_slab(config)
+    wall = time.perf_counter() - t0
+    s = summarize(result, config)
+    lam = s["thermal_diffusion_factor"]
+    run = s["run_length"]
+    transient_share = run["transient_time"] / (run["transient_time"]
+                                               + run["blocks"] * run["block_time"])
+    return lam["value"], lam["error"], wall, transient_share
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--particles", type=int, default=40_000)
+    ap.add_argument("--blocks", type=int, default=20)
+    ap.add_argument("--quick", action="store_true", help="part 1 only")
+    args = ap.parse_args()
+    n = args.particles
+    mix = Mixture.create(3, 0.5, 2.0, 1.0, alpha=0.9)
+    # 1. rates (a short slab: its collision work per unit of wall time)
+    short = SlabConfig(mix, (3.0, 1.0), height=20.0, particles=n, thermostat_temperature=2.0,
+                       transient=20.0, blocks=10, block_length=4.0, seed=3)
+    run_slab(SlabConfig(mix, (3.0, 1.0), height=20.0, particles=2000,
+                         thermostat_temperature=2.0, transient=2.0, blocks=10,
+                         block_length=0.5, seed=3))  # compile
+    homogeneous_rate(mix, 2000, 1e-2)  # compile
+    slab, slab_wall, slab_coll = slab_rate(short)
+    homo = homogeneous_rate(mix, n, 5.0)
+    print(f"[1] N = {n}, x1 = 0.5, m1/m2 = 2, alpha = 0.9, one core:")
+    print(f"    slab (walls 3/1, thermostat 2, H = 20, whole step): {slab:.3e} collisions/s "
+          f"({slab_coll:.3e} collisions in {slab_wall:.1f} s)")
+    print(f"    homogeneous kernel: {homo:.3e} collisions/s")
+    print(f"    slab / homogeneous = {slab / homo:.2f} (goal >= 0.5)")
+    if args.quick:
+        return
+    # 2. Lambda to 2 % on 2 cores: two seeds in parallel
+    configs = [SlabConfig(mix, (3.0, 1.0), height=20.0, particles=n,
+                          thermostat_temperature=2.0, blocks=args.blocks, seed=s)
+               for s in (1, 2)]
+    t0 = time.perf_counter()
+    runs = run_tasks(_timed_lambda, [(c,) for c in configs], workers=2)
+    wall = time.perf_counter() - t0
+    w = np.array([1.0 / e ** 2 for _, e, _, _ in runs])
+    lam = float(np.sum(w * np.array([v for v, _, _, _ in runs])) / np.sum(w))
+    err = float(1.0 / math.sqrt(np.sum(w)))
+    share = float(np.mean([t for _, _, _, t in runs]))
+    rel = err / abs(lam)
+    need = wall * (share + (1.0 - share) * (rel / 0.02) ** 2)
+    print(f"[2] Lambda at x1 = 0.5, m1/m2 = 2, alpha = 0.9 (walls 3/1, thermostat 2, H = 20, "
+          f"N = {n}, {args.blocks} blocks, seeds 1 and 2 on 2 cores):")
+    for (v, e, t, _), c in zip(runs, configs):
+        print(f"    seed {c.seed}: {v:.4f} +- {e:.4f} ({t:.0f} s)")
+    print(f"    weighted mean {lam:.4f} +- {err:.4f} ({100 * rel:.1f} %) in {wall:.0f} s of wall "
+          f"time; transient {100 * share:.0f} % of the simulated time")
+    print(f"    for 2 %: about {need:.0f} s ({need / 60:.1f} min; goal < 10 min), the "
+          f"measuring time scaled by ({100 * rel:.1f} %/2 %)^2")
+
+
+if __name__ == "__main__":
+    main()
