@@ -3,7 +3,7 @@
 import warnings
 
 import numpy as np
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 
 from granmix import Mixture, evaluate_both, temperature_ratio
@@ -48,14 +48,19 @@ def test_outputs_are_finite_or_flagged(p):
 
 @SETTINGS
 @given(params)
+# a tracer end (x_1 = 0 against x_1 = 1 swapped) where D_p* and D'* vanish: exactly at x_1 = 0,
+# to rounding (2.8e-12, with D* = 14.5) at x_1 = 1
+@example((2, 0.0, 0.5022546930472087, -0.625, 1.0, 0.6171875, 0.701171875))
 def test_exchange_symmetry(p):
     m = _mixture(p)
     for r, s in zip(_both(m), _both(m.swapped())):
         assert r.flags == s.flags
         if r.flags == 0:
             assert np.isclose(r.D_star, s.D_star, rtol=1e-8)
-            assert np.isclose(r.D_p_star, -s.D_p_star, rtol=1e-7, atol=1e-12)
-            assert np.isclose(r.D_prime_star, -s.D_prime_star, rtol=1e-7, atol=1e-12)
+            # where D_p* and D'* vanish they agree to rounding in the unit of D*
+            floor = 1e-12 * max(1.0, abs(float(r.D_star)))
+            assert np.isclose(r.D_p_star, -s.D_p_star, rtol=1e-7, atol=floor)
+            assert np.isclose(r.D_prime_star, -s.D_prime_star, rtol=1e-7, atol=floor)
             assert np.isclose(r.thermal_diffusion_factor, -s.thermal_diffusion_factor,
                               rtol=1e-6, atol=1e-10)
 
