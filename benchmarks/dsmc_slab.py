@@ -1,10 +1,13 @@
 """Speed of the slab DSMC (issue 12, item 8; prints figures and ratios, never fails).
 
 1. Collisions per second of the slab (the whole step: free flight with the walls, cell sort,
-   collisions, sampling; `granmix.dsmc.slab.run_slab`) and of the homogeneous kernel
-   (`granmix.dsmc.run.advance`) at the same N, mixture and alpha, in the same run, one core
-   each (NUMBA_NUM_THREADS = 1), and their ratio. Issue 12's goal: the slab >= 50 % of the
-   homogeneous rate.
+   collisions, thermostat, sampling; `granmix.dsmc.slab.run_slab`) and of the homogeneous
+   kernel (`granmix.dsmc.run.advance`) at the same N, mixture and alpha, in the same run, one
+   core each (NUMBA_NUM_THREADS = 1), and their ratio. Issue 12's goal: the slab >= 50 % of
+   the homogeneous rate. Then where a slab step's time goes: each kernel of the step timed
+   alone (private names of granmix.dsmc.slab and _slab_kernels, allowed for this file by
+   tests/test_architecture.py), per step and per particle, and the rate of the collision
+   kernel by itself.
 2. Wall time for Lambda to 2 % standard error at x_1 = 0.5, m_1/m_2 = 2, alpha = 0.9 on
    2 cores: two independent slab runs (seeds 1, 2; walls 3/1, thermostat T_TH = 2, H = 20,
    N = 40000, the set-up of the granular tables of docs/segregation_dsmc.md) in parallel,
@@ -28,10 +31,11 @@ import time
 import numpy as np
 
 from granmix import Mixture
+from granmix.dsmc import _slab_kernels as SK
 from granmix.dsmc.parallel import run_tasks
 from granmix.dsmc.run import RunConfig, advance, build_system, start_block
 from granmix.dsmc.segregation import summarize
-from granmix.dsmc.slab import SlabConfig, run_slab
+from granmix.dsmc.slab import SlabConfig, _Stepper, initial_state, run_slab
 
 
 def homogeneous_rate(mix: Mixture, particles: int, reduced_time: float) -> float:
@@ -52,6 +56,43 @@ def slab_rate(config: SlabConfig) -> tuple[float, float, int]:
     result = run_slab(config)
     dt = time.perf_counter() - t0
     return result.collisions / dt, dt, int(result.collisions)
+
+
+def step_breakdown(config: SlabConfig, steps: int = 300) -> dict[str, float]:
+    """Seconds per step of each kernel of the slab step (the sequence of
+    ``_Stepper.run``/``collide`` with a sample every ``sample_every`` steps), after 100 steps
+    from the initial state, and the collisions per step."""
+    state = initial_state(config)
+    st = _Stepper(config, state)
+    nb = config.nbins
+    sums, walls, loss, heat = (np.zeros((nb, 2, SK.NSUM)), np.zeros((2, 2, 2)), np.zeros(3),
+                               np.zeros(2))
+    st.run(100, config.sample_every, sums, walls, loss, heat)
+    cls_i, cls_j, cls_k, cls_alpha = st.cls
+    t = dict.fromkeys(("stream (with samples)", "sort", "collisions", "thermostat"), 0.0)
+
+    def timed(key, f, *args):
+        t0 = time.perf_counter()
+        f(*args)
+        t[key] += time.perf_counter() - t0
+
+    c0 = int(state.counts[0])
+    half = 0.5 * config.dt if st.thermostat else config.dt
+    collide = (SK.collide_cells, state.V, st.d, st.masses, st.start, st.order, cls_i, cls_j,
+               cls_k, cls_alpha, half, state.rng_state, state.counts, loss)
+    for k in range(1, steps + 1):
+        timed("sort", SK.sort_into_cells, state.Z, state.off, config.dz, config.cells,
+              st.start, st.order)
+        timed("collisions", *collide)
+        if st.thermostat:
+            timed("thermostat", SK.thermostat_kicks, state.V, st.d, state.off, st.masses,
+                  st.kick_variance, state.rng_state, heat, st.normals)
+            timed("collisions", *collide)
+        timed("stream (with samples)", st.stream, config.dt, walls,
+              sums if k % config.sample_every == 0 else None)
+    out = {key: v / steps for key, v in t.items()}
+    out["collisions per step"] = (int(state.counts[0]) - c0) / steps
+    return out
 
 
 def _timed_lambda(config: SlabConfig) -> tuple[float, float, float, float]:
@@ -89,6 +130,17 @@ def main() -> None:
           f"({slab_coll:.3e} collisions in {slab_wall:.1f} s)")
     print(f"    homogeneous kernel: {homo:.3e} collisions/s")
     print(f"    slab / homogeneous = {slab / homo:.2f} (goal >= 0.5)")
+    parts = step_breakdown(short)
+    per_step = sum(v for key, v in parts.items() if key != "collisions per step")
+    coll = parts["collisions per step"]
+    print(f"    one slab step: {1e3 * per_step:.2f} ms, {coll:.0f} collisions "
+          f"({coll / n:.3f} per particle); by kernel:")
+    for key, v in parts.items():
+        if key != "collisions per step":
+            print(f"      {key:22s} {1e3 * v:6.3f} ms  {1e9 * v / n:5.1f} ns/particle  "
+                  f"{100 * v / per_step:3.0f} %")
+    print(f"    the collision kernel alone: {coll / parts['collisions']:.3e} collisions/s "
+          f"= {coll / parts['collisions'] / homo:.2f} of the homogeneous kernel")
     if args.quick:
         return
     # 2. Lambda to 2 % on 2 cores: two seeds in parallel

@@ -37,6 +37,9 @@ LAYERS = {
 #: internal modules that named files outside their package may import, private names
 #: included (the module's docstring says so)
 INTERNAL_MODULES = {"granmix.dsmc._kernels": {"benchmarks/dsmc.py"},
+                    # the slab benchmark times each kernel of the slab step
+                    "granmix.dsmc._slab_kernels": {"benchmarks/dsmc_slab.py"},
+                    "granmix.dsmc.slab": {"benchmarks/dsmc_slab.py"},
                     # the converged benchmark times the table passes, the solves and the
                     # operator set-up of a point by wrapping them
                     "granmix.quadrature.speed_grid": {"benchmarks/converged.py"},

@@ -42,15 +42,19 @@ def _heat_flux(time_step, cell_width, particles=2000, time=2000.0):
     return float(q.mean()), float(q.std(ddof=1) / np.sqrt(q.size)), q_bulk / q.mean() - 1.0
 
 
-@pytest.mark.parametrize("kind, coarse, fine, fixed, min_ratio", [
-    ("cell", 1.25, 0.625, 0.05, 2.5),
-    ("step", 0.5, 0.25, 0.15625, 2.3),
+@pytest.mark.parametrize("kind, coarse, fine, fixed, min_ratio, time", [
+    ("cell", 1.25, 0.625, 0.05, 2.5, 2000.0),
+    # the step errors (0.023 and 0.008 of q) need the longer runs: at 2000 time units the
+    # error of each q (0.0035) makes their ratio uncertain by about +-1.5
+    ("step", 0.5, 0.25, 0.15625, 2.3, 16000.0),
 ])
-def test_errors_fall_faster_than_first_order(kind, coarse, fine, fixed, min_ratio):
+def test_errors_fall_faster_than_first_order(kind, coarse, fine, fixed, min_ratio, time):
     if kind == "cell":
-        (q1, e1, _), (q2, e2, _) = _heat_flux(fixed, coarse), _heat_flux(fixed, fine)
+        (q1, e1, _), (q2, e2, _) = (_heat_flux(fixed, coarse, time=time),
+                                    _heat_flux(fixed, fine, time=time))
     else:
-        (q1, e1, rel1), (q2, e2, rel2) = _heat_flux(coarse, fixed), _heat_flux(fine, fixed)
+        (q1, e1, rel1), (q2, e2, rel2) = (_heat_flux(coarse, fixed, time=time),
+                                          _heat_flux(fine, fixed, time=time))
         # samples at the symmetric point: the bulk heat flux of the particles is the wall
         # heat flux (statistical error of rel about 0.0025 here; a sample after the
         # collision step would give rel = -0.22 and -0.11)

@@ -1,5 +1,6 @@
-"""Slab kernels: the wall emission law, exact free flight under gravity, conservation laws
-and the collision rate (granmix.dsmc._slab_kernels)."""
+"""Slab kernels: the wall emission law, exact free flight under gravity, the sample inside
+the stream, the normal numbers of the thermostat, conservation laws and the collision rate
+(granmix.dsmc._slab_kernels)."""
 
 import math
 
@@ -7,6 +8,7 @@ import numpy as np
 import pytest
 from scipy import stats
 
+from granmix.dsmc import _kernels as K
 from granmix.dsmc import _slab_kernels as SK
 from granmix.dsmc.slab import SlabConfig, _classes, _Stepper, initial_state
 from granmix.mixture import Mixture
@@ -18,6 +20,9 @@ def _state(n, d, seed=1):
     rs = np.concatenate([rng.integers(0, 2**64, size=3, dtype=np.uint64),
                          np.zeros(3, dtype=np.uint64)])
     return rng, off, rs
+
+
+NO_SAMPLE = np.zeros((0, 2, SK.NSUM))
 
 
 @pytest.mark.parametrize("d", [2, 3])
@@ -35,7 +40,8 @@ def test_diffuse_wall_emits_the_maxwellian_flux_distribution(d):
     m = np.repeat(masses, np.diff(off))
     e_in = 0.5 * float(np.sum(m[:, None] * V ** 2))
     ws = np.zeros((2, 2, 2))
-    SK.stream(Z, V, d, off, masses, 1e-9, 100.0, 0.0, 1, np.array([T, 1.0]), rs, ws)
+    SK.stream(Z, V, d, off, masses, 1e-9, 100.0, 0.0, 1, np.array([T, 1.0]), rs, ws,
+              NO_SAMPLE, 1.0)
     assert ws[SK.BOTTOM, :, SK.HITS].sum() == n and ws[SK.TOP].sum() == 0
     for i in range(2):
         v = V[off[i]:off[i + 1]]
@@ -61,14 +67,88 @@ def test_free_flight_under_gravity_is_exact_with_a_specular_bounce():
         ws = np.zeros((2, 2, 2))
         for _ in range(steps):
             SK.stream(Z, V, 3, off, np.array([1.0, 1.0]), 2 * t_fall / steps, 10.0, g, 0,
-                      np.array([1.0, 1.0]), rs, ws)
+                      np.array([1.0, 1.0]), rs, ws, NO_SAMPLE, 1.0)
         assert Z[0] == pytest.approx(z0, abs=1e-12)
         assert V[0, 0] == pytest.approx(0.0, abs=1e-12)
         assert ws[SK.BOTTOM, 0, SK.HITS] == 1
     Z, V = np.array([z0]), np.zeros((1, 3))
     SK.stream(Z, V, 3, off, np.array([1.0, 1.0]), 0.5 * t_fall, 10.0, g, 0,
-              np.array([1.0, 1.0]), rs, np.zeros((2, 2, 2)))
+              np.array([1.0, 1.0]), rs, np.zeros((2, 2, 2)), NO_SAMPLE, 1.0)
     assert Z[0] == pytest.approx(z0 - 0.5 * g * (0.5 * t_fall) ** 2, rel=1e-14)
+
+
+@pytest.mark.parametrize("gravity", [0.0, 0.8])
+def test_the_sample_inside_the_stream_is_the_sample_between_two_half_streams(gravity):
+    """Specular walls (no random numbers): stream dt with the sample at half time gives the
+    same particles and the same bin sums as stream dt/2, sample_bins, stream dt/2."""
+    rng, off, rs = _state(3000, 3)
+    h, nb, dt = 5.0, 10, 0.7
+    Z0 = rng.random(3000) * h
+    V0 = rng.standard_normal((3000, 3))
+    masses = np.array([2.0, 1.0])
+    walls = np.array([1.0, 1.0])
+    Z, V, ws, sums = Z0.copy(), V0.copy(), np.zeros((2, 2, 2)), np.zeros((nb, 2, SK.NSUM))
+    SK.stream(Z, V, 3, off, masses, dt, h, gravity, 0, walls, rs.copy(), ws, sums, h / nb)
+    Z2, V2, ws2, sums2 = Z0.copy(), V0.copy(), np.zeros((2, 2, 2)), np.zeros((nb, 2, SK.NSUM))
+    for k in range(2):
+        SK.stream(Z2, V2, 3, off, masses, dt / 2, h, gravity, 0, walls, rs.copy(), ws2,
+                  NO_SAMPLE, 1.0)
+        if k == 0:
+            SK.sample_bins(Z2, V2, 3, off, h / nb, nb, sums2)
+    np.testing.assert_allclose(Z, Z2, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(V, V2, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(sums, sums2, rtol=1e-12, atol=1e-9)
+    assert ws[:, :, SK.HITS].sum() > 100 and np.array_equal(ws[:, :, SK.HITS],
+                                                             ws2[:, :, SK.HITS])
+    assert sums[:, :, SK.COUNT].sum() == 3000
+
+
+def test_ziggurat_normal_numbers():
+    """The ziggurat (granmix.dsmc._kernels): its 256 strips have equal areas to rounding; 10^6
+    numbers pass the KS test against N(0, 1) and have its variance and fourth moment within 5
+    standard errors; the tail beyond r (the rejection branch) holds its share 2(1 - Phi(r));
+    the two-pass fill_normals gives exactly the numbers of _normal_slot one by one."""
+    X, F = K._ZIG_X, K._ZIG_F
+    v = X[0] * F[0]
+    areas = X[1:-1] * (F[2:] - F[1:-1])
+    assert np.max(np.abs(areas / v - 1)) < 1e-11
+    n = 1_000_000
+    z = np.empty(n)
+    key = np.uint64(987654321)
+    nxt = K.fill_normals(key, np.uint64(5), np.uint64(5 + n), z)
+    assert stats.kstest(z, "norm").pvalue > 1e-3
+    assert abs(z.mean()) < 5 / math.sqrt(n)
+    assert abs(np.mean(z ** 2) - 1) < 5 * math.sqrt(2 / n)
+    assert abs(np.mean(z ** 4) - 3) < 5 * math.sqrt(96 / n)
+    tail = np.count_nonzero(np.abs(z) > K._ZIG_R)
+    expected = n * 2 * stats.norm.sf(K._ZIG_R)
+    assert abs(tail - expected) < 5 * math.sqrt(expected)
+    assert 0 < int(nxt) - (5 + n) < 0.05 * n  # the second tries follow the slots
+
+    one_by_one = np.empty(2000)
+    m = np.uint64(5 + n)
+    for j in range(2000):
+        one_by_one[j], m = K.normal_slot(key, np.uint64(5 + j), m)
+        m = np.uint64(m)  # returned to Python as an int
+    np.testing.assert_array_equal(z[:2000], one_by_one)
+
+
+def test_thermostat_kicks_have_the_set_variance_and_their_energy_is_counted():
+    """Kicks of variance 0.04 (species 1) and 0.01 (species 2) on resting particles: every
+    component gets N(0, s^2) (KS), components and particles are independent (no correlation
+    between neighbours), and the energy returned is the kinetic energy added."""
+    rng, off, rs = _state(40000, 3)
+    V = np.zeros((40000, 3))
+    masses = np.array([2.0, 1.0])
+    energy = np.zeros(2)
+    SK.thermostat_kicks(V, 3, off, masses, np.array([0.04, 0.01]), rs, energy,
+                        np.empty(V.size))
+    for i, s in ((0, 0.2), (1, 0.1)):
+        v = V[off[i]:off[i + 1]]
+        assert stats.kstest(v.ravel() / s, "norm").pvalue > 1e-3
+        assert energy[i] == pytest.approx(0.5 * masses[i] * float(np.sum(v ** 2)), rel=1e-12)
+    flat = V[off[0]:off[1]].ravel()
+    assert abs(np.corrcoef(flat[:-1], flat[1:])[0, 1]) < 5 / math.sqrt(flat.size)
 
 
 def test_sort_into_cells_groups_every_particle_once():

@@ -200,10 +200,127 @@ else:
 
         return sig, codegen
 
+def _ziggurat_tables(layers: int = 256) -> tuple[float, np.ndarray, np.ndarray]:
+    """Layer edges of the ziggurat for f(x) = exp(-x^2/2) (Marsaglia and Tsang, J. Stat.
+    Softw. 5(8), 2000): ``layers`` strips of equal area v; strip 0 is the rectangle
+    [0, r] x [0, f(r)] with the tail beyond r, strip k >= 1 the rectangle [0, X_k] x
+    [f(X_k), f(X_{k+1})], X_1 = r, X_layers = 0. r is solved here (brentq) so that the top
+    strip's area equals v to rounding, not copied from a table; X_0 = v/f(r) is the base
+    strip's virtual width. Returns (r, X, F) with F_k = f(X_k) (F_0 = f(r), unused)."""
+    from math import erfc, exp, log, pi, sqrt
+
+    from scipy.optimize import brentq
+
+    def f(x):
+        return exp(-0.5 * x * x)
+
+    def edges(r):
+        v = r * f(r) + sqrt(pi / 2) * erfc(r / sqrt(2))
+        x = [v / f(r), r]
+        for _ in range(layers - 2):
+            y = f(x[-1]) + v / x[-1] if x[-1] > 0 else 1.0
+            x.append(sqrt(-2.0 * log(y)) if y < 1.0 else 0.0)
+        return v, x
+
+    def top_mismatch(r):
+        v, x = edges(r)
+        return x[-1] * (1.0 - f(x[-1])) - v if x[-1] > 0 else -v
+
+    r = brentq(top_mismatch, 3.0, 4.5, xtol=1e-15, rtol=1e-15)
+    _, x = edges(r)
+    X = np.array(x + [0.0])
+    F = np.array([f(r)] + [f(t) for t in X[1:]])
+    return r, X, F
+
+
+#: the ziggurat of :func:`_normal` (256 strips), with X_{k+1}/X_k (0 for the top strip): an
+#: abscissa U X_k is inside strip k's inner rectangle when U < X_{k+1}/X_k
+_ZIG_R, _ZIG_X, _ZIG_F = _ziggurat_tables()
+_ZIG_RATIO = np.append(_ZIG_X[1:] / _ZIG_X[:-1], 0.0)
+if config.DISABLE_JIT:
+    _MASK8, _S8, _S11N = 255, 8, 11
+else:
+    _MASK8, _S8, _S11N = np.uint64(255), np.uint64(8), np.uint64(11)
+
+
+@njit(cache=True)
+def _normal_slot(key, slot, n):
+    """A standard normal number from stream ``key``: draw ``slot`` first, further draws (rarely
+    needed) from draw n on; returns the number and the next unused draw of the second run.
+    The ziggurat of Marsaglia and Tsang (:func:`_ziggurat_tables`; exact): one 64-bit draw
+    gives the strip (bits 0-7), the sign (bit 8) and the abscissa (bits 11-63); about 99 % of
+    the numbers need nothing else, a wedge one uniform more, the tail beyond r (Marsaglia's
+    exponential rejection) two per try. A caller that draws many numbers gives each its own
+    slot (n + j, with the second run after the last slot): the slots are then independent of
+    each other's rejections, and the hashing of consecutive numbers overlaps in the CPU (4-5
+    times faster than one counter advanced draw by draw)."""
+    u = _mix(key, slot)
+    while True:
+        k = np.int64(u & _MASK8)  # not int(): numba makes that 5 times slower
+        negative = ((u >> _S8) & _ONE) != 0
+        x = np.float64(np.int64(u >> _S11N)) * _U53 * _ZIG_X[k]
+        if x < _ZIG_X[k + 1]:
+            return (-x if negative else x), n
+        if k == 0:
+            while True:
+                e = -np.log(_uniform_pos(key, n)) / _ZIG_R
+                w = -np.log(_uniform_pos(key, n + _ONE))
+                n += _TWO
+                if 2.0 * w > e * e:
+                    x = _ZIG_R + e
+                    return (-x if negative else x), n
+        y = _ZIG_F[k] + _uniform(key, n) * (_ZIG_F[k + 1] - _ZIG_F[k])
+        n += _ONE
+        if y < np.exp(-0.5 * x * x):
+            return (-x if negative else x), n
+        u = _mix(key, n)
+        n += _ONE
+
+
+@njit(cache=True)
+def _normal(key, n):
+    """A standard normal number from draws n, n + 1, ... of stream ``key`` and the next unused
+    draw (:func:`_normal_slot` with slot n)."""
+    return _normal_slot(key, n, n + _ONE)
+
+
+@njit(cache=True)
+def _first_tries(key, slot, out):
+    """The first pass of :func:`fill_normals` (its own function: in one function with the
+    second pass, numba's loop was not vectorized and ran 5 times slower)."""
+    s = slot
+    for j in range(out.shape[0]):
+        u = _mix(key, s)
+        s += _ONE
+        k = np.int64(u & _MASK8)
+        c = np.float64(np.int64(u >> _S11N)) * _U53
+        sign = 1.0 - 2.0 * np.float64(np.int64((u >> _S8) & _ONE))
+        out[j] = sign * c * _ZIG_X[k] + (c >= _ZIG_RATIO[k]) * 1e300
+
+
+@njit(cache=True)
+def fill_normals(key, slot, n, out):
+    """Fill ``out`` with standard normal numbers, number j from slot ``slot + j`` of stream
+    ``key`` (:func:`_normal_slot`, the same numbers), the rare second tries from draw n on;
+    returns the next unused draw of those.
+
+    Two passes: the first evaluates every slot's first try without a branch (a rejected one
+    is marked by adding 1e300; the numbers are below 4 in size), so the compiler vectorizes
+    it; the second redoes the ~1 % marked slots with :func:`_normal_slot`. About 3 ns per
+    number against 8-10 ns one by one on the development VM."""
+    _first_tries(key, slot, out)
+    for j in range(out.shape[0]):
+        if out[j] > 1e299:
+            out[j], n = _normal_slot(key, slot + np.uint64(j), n)
+    return n
+
+
 #: the counter-based generator and the prefetch hint under public names, for the memory-floor
-#: measurement of ``benchmarks/dsmc.py`` (the kernels call the private names)
+#: measurement of ``benchmarks/dsmc.py``, and the ziggurat's one-number form for the tests
+#: (the kernels call the private names)
 uniform = _uniform
 prefetch = _prefetch
+normal_slot = _normal_slot
 
 
 @njit(cache=True, inline="always")

@@ -1,9 +1,10 @@
 r"""Compiled kernels of the slab DSMC (thermal-diffusion segregation, paper Sec. 6).
 
 An internal module of :mod:`granmix.dsmc`: the plain Python API around it is
-:mod:`granmix.dsmc.slab`. It shares the homogeneous kernels' random numbers (the counter-
-based SplitMix64 streams), the impact-direction sampler ``_impulse`` and the collision rule
-``collision_factors`` (per class: ``class_factors``) of :mod:`granmix.dsmc._kernels`
+:mod:`granmix.dsmc.slab` (``benchmarks/dsmc_slab.py`` also calls the kernels, to time them).
+It shares the homogeneous kernels' random numbers (the counter-based SplitMix64 streams and
+their ziggurat normal numbers), the impact-direction sampler ``_impulse`` and the collision
+rule ``collision_factors`` (per class: ``class_factors``) of :mod:`granmix.dsmc._kernels`
 (imported from there, not written again), and their numba cache fallback
 (:func:`granmix.io.use_writable_numba_cache` runs when that module is imported, before numba
 is: this module imports it first).
@@ -20,7 +21,8 @@ One time step (Strang splitting, second order in the step)
 ---------------------------------------------------------
 stream dt/2 (:func:`stream`), sort into collision cells of width dz (:func:`sort_into_cells`),
 collide for dt in each cell (:func:`collide_cells`), stream dt/2. Consecutive half-streams
-are merged by the caller except where a sample is taken.
+are merged by the caller; where a sample is taken, the merged stream samples every particle
+at half time (:func:`stream` with ``sums``).
 
 Free flight (:func:`stream`) under a constant acceleration -g along z (g >= 0) is exact:
 z(t) = z + v_z t - g t^2/2, v_z(t) = v_z - g t. The first wall crossing in the remaining
@@ -29,7 +31,8 @@ particle is
 
 * re-emitted (diffuse thermal wall at temperature T_w): v_z from the Rayleigh flux
   distribution ~ |v_z| exp(-m v_z^2/2T_w), i.e. |v_z| = sqrt(-2 T_w ln u/m), pointing into
-  the gas, the d - 1 tangential components Gaussian with variance T_w/m (Box-Muller); or
+  the gas, the d - 1 tangential components Gaussian with variance T_w/m (the ziggurat
+  of :func:`granmix.dsmc._kernels._normal`); or
 * reflected (specular wall): v_z -> -v_z.
 
 The energy each wall gives to each species, and the number of hits, are accumulated.
@@ -55,17 +58,19 @@ White-noise forcing: every velocity component of a particle of species i receive
 increment of a Wiener process, dv = sqrt(2 D_i) dW, i.e. the Fokker-Planck term
 D_i nabla_v^2 f_i added to the Boltzmann equation; over a time tau the kick is Gaussian with
 variance 2 D_i tau per component (exact) and gives on average m_i d D_i tau of kinetic energy
-(accumulated per species). It acts on velocities only, like the collisions, and is split
-symmetrically around them: kick dt/2, collide dt, kick dt/2, inside the stream halves.
-:mod:`granmix.dsmc.slab` chooses D_i.
+(accumulated per species). It acts on velocities only, like the collisions, and sits at the
+symmetric point of the velocity part of the step: collide dt/2, kick dt, collide dt/2, inside
+the stream halves (:meth:`granmix.dsmc.slab._Stepper.collide`). :mod:`granmix.dsmc.slab`
+chooses D_i.
 
 Random numbers
 --------------
 ``rng_state = [key_collide, key_impulse, key_wall, n_collide, n_impulse, n_wall]`` (uint64):
 three counter-based streams (draw n of stream key is SplitMix64(key + n * golden gamma), see
 :mod:`granmix.dsmc._kernels`). The same seed gives the same run, and a checkpoint stores six
-integers. The thermostat's Gaussian kicks draw from the wall stream (each draw is used once,
-so walls and kicks sharing it stay independent).
+integers. The thermostat's Gaussian kicks and the walls' Gaussian tangential velocities are
+ziggurat normal numbers (:func:`granmix.dsmc._kernels.fill_normals`, ``_normal``) of the
+wall stream (each draw is used once, so walls and kicks sharing it stay independent).
 """
 
 from __future__ import annotations
@@ -73,7 +78,15 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from ._kernels import _ONE, _TWO, _impulse, _uniform, _uniform_pos, class_factors
+from ._kernels import (
+    _ONE,
+    _impulse,
+    _normal,
+    _uniform,
+    _uniform_pos,
+    class_factors,
+    fill_normals,
+)
 
 #: columns of the per-bin, per-species sample sums of :func:`sample_bins`
 COUNT, VZ, VZ2, V2, V2VZ = 0, 1, 2, 3, 4
@@ -84,15 +97,6 @@ HITS, ENERGY = 0, 1
 BOTTOM, TOP = 0, 1
 
 _TWO_PI = 2.0 * np.pi
-
-
-@njit(cache=True, inline="always")
-def _normal_pair(key, n):
-    """Two independent standard normal numbers from draws n and n + 1 of stream ``key``
-    (Box-Muller); the caller advances n by 2."""
-    r = np.sqrt(-2.0 * np.log(_uniform_pos(key, n)))
-    phi = _TWO_PI * _uniform(key, n + _ONE)
-    return r * np.cos(phi), r * np.sin(phi)
 
 
 @njit(cache=True, inline="always")
@@ -122,9 +126,24 @@ def _top_crossing(z, vz, g, height):
     return 2.0 * (height - z) / (vz + np.sqrt(disc))
 
 
+@njit(cache=True, inline="always")
+def _sample_one(Z, V, a, d, i, dzb, nbins, sums):
+    """Add particle ``a`` (species i) to its sampling bin (:func:`sample_bins`)."""
+    b = min(int(Z[a] / dzb), nbins - 1)
+    vz = V[a, 0]
+    v2 = 0.0
+    for m in range(d):
+        v2 += V[a, m] * V[a, m]
+    sums[b, i, COUNT] += 1.0
+    sums[b, i, VZ] += vz
+    sums[b, i, VZ2] += vz * vz
+    sums[b, i, V2] += v2
+    sums[b, i, V2VZ] += v2 * vz
+
+
 @njit(cache=True)
 def stream(Z, V, d, off, masses, dt, height, gravity, diffuse, wall_temperatures, rng_state,
-           wall_sums):
+           wall_sums, sums, dzb):
     r"""Free flight of every particle for ``dt`` under the acceleration -gravity e_z, with the
     walls at z = 0 and z = ``height`` (module docstring).
 
@@ -132,55 +151,59 @@ def stream(Z, V, d, off, masses, dt, height, gravity, diffuse, wall_temperatures
     from the wall Maxwellian flux distribution, draws from stream ``key_wall``); 0: specular.
     ``wall_sums[w, i, HITS]`` counts the hits of species i on wall w, ``wall_sums[w, i,
     ENERGY]`` adds the kinetic energy (1/2) m (v_out^2 - v_in^2) the wall gave (in place).
+
+    ``sums`` of shape (nbins, 2, NSUM) (not empty): every particle is also sampled at half
+    time (:func:`sample_bins`, bins of width ``dzb``), in the same pass: it flies dt/2, is
+    sampled and flies dt/2 (the same operations as stream dt/2, sample_bins, stream dt/2,
+    one particle at a time). An empty ``sums``: no sample.
     """
     key = rng_state[2]
     n = rng_state[5]
+    nbins = sums.shape[0]
+    legs = 2 if nbins > 0 else 1
     for i in range(off.shape[0] - 1):
         m = masses[i]
         for a in range(off[i], off[i + 1]):
-            z = Z[a]
-            vz = V[a, 0]
-            left = dt
-            while True:
-                tb = _bottom_crossing(z, vz, gravity)
-                tt = _top_crossing(z, vz, gravity, height)
-                th = min(tb, tt)
-                if th >= left:
-                    z += (vz - 0.5 * gravity * left) * left
-                    vz -= gravity * left
-                    z = min(max(z, 0.0), height)
-                    break
-                th = max(th, 0.0)
-                vz -= gravity * th
-                left -= th
-                w = BOTTOM if tb <= tt else TOP
-                z = 0.0 if w == BOTTOM else height
-                e_in = vz * vz
-                for k in range(1, d):
-                    e_in += V[a, k] * V[a, k]
-                if diffuse != 0:
-                    s = np.sqrt(wall_temperatures[w] / m)
-                    un = np.sqrt(-2.0 * np.log(_uniform_pos(key, n)))
-                    n += _ONE
-                    vz = s * un if w == BOTTOM else -s * un
-                    e_out = vz * vz
-                    k = 1
-                    while k < d:
-                        g1, g2 = _normal_pair(key, n)
-                        n += _TWO
-                        V[a, k] = s * g1
-                        e_out += V[a, k] * V[a, k]
-                        if k + 1 < d:
-                            V[a, k + 1] = s * g2
-                            e_out += V[a, k + 1] * V[a, k + 1]
-                        k += 2
-                else:
-                    vz = -vz
-                    e_out = e_in
-                wall_sums[w, i, HITS] += 1.0
-                wall_sums[w, i, ENERGY] += 0.5 * m * (e_out - e_in)
-            Z[a] = z
-            V[a, 0] = vz
+            for leg in range(legs):
+                z = Z[a]
+                vz = V[a, 0]
+                left = dt / legs
+                while True:
+                    tb = _bottom_crossing(z, vz, gravity)
+                    tt = _top_crossing(z, vz, gravity, height)
+                    th = min(tb, tt)
+                    if th >= left:
+                        z += (vz - 0.5 * gravity * left) * left
+                        vz -= gravity * left
+                        z = min(max(z, 0.0), height)
+                        break
+                    th = max(th, 0.0)
+                    vz -= gravity * th
+                    left -= th
+                    w = BOTTOM if tb <= tt else TOP
+                    z = 0.0 if w == BOTTOM else height
+                    e_in = vz * vz
+                    for k in range(1, d):
+                        e_in += V[a, k] * V[a, k]
+                    if diffuse != 0:
+                        s = np.sqrt(wall_temperatures[w] / m)
+                        un = np.sqrt(-2.0 * np.log(_uniform_pos(key, n)))
+                        n += _ONE
+                        vz = s * un if w == BOTTOM else -s * un
+                        e_out = vz * vz
+                        for k in range(1, d):
+                            z_k, n = _normal(key, n)
+                            V[a, k] = s * z_k
+                            e_out += V[a, k] * V[a, k]
+                    else:
+                        vz = -vz
+                        e_out = e_in
+                    wall_sums[w, i, HITS] += 1.0
+                    wall_sums[w, i, ENERGY] += 0.5 * m * (e_out - e_in)
+                Z[a] = z
+                V[a, 0] = vz
+                if leg + 1 < legs:
+                    _sample_one(Z, V, a, d, i, dzb, nbins, sums)
     rng_state[5] = n
 
 
@@ -328,48 +351,41 @@ def collide_cells(V, d, masses, start, order, cls_i, cls_j, cls_k, cls_alpha, dt
 @njit(cache=True)
 def sample_bins(Z, V, d, off, dzb, nbins, sums):
     """Add one sample of every particle to the per-bin, per-species sums (in place):
-    ``sums[b, i]`` += (1, v_z, v_z^2, |v|^2, |v|^2 v_z) over the particles of species i with
+    ``sums[b, i]`` += (1, v_z, v_z^2, v^2, v^2 v_z) over the particles of species i with
     floor(z/dzb) = b (the last bin takes z = H)."""
     for i in range(off.shape[0] - 1):
         for a in range(off[i], off[i + 1]):
-            b = min(int(Z[a] / dzb), nbins - 1)
-            vz = V[a, 0]
-            v2 = 0.0
-            for m in range(d):
-                v2 += V[a, m] * V[a, m]
-            sums[b, i, COUNT] += 1.0
-            sums[b, i, VZ] += vz
-            sums[b, i, VZ2] += vz * vz
-            sums[b, i, V2] += v2
-            sums[b, i, V2VZ] += v2 * vz
+            _sample_one(Z, V, a, d, i, dzb, nbins, sums)
 
 
 @njit(cache=True)
-def thermostat_kicks(V, d, off, masses, kick_variance, rng_state, energy):
+def thermostat_kicks(V, d, off, masses, kick_variance, rng_state, energy, normals):
     """White-noise thermostat over a time tau (module docstring): every velocity component of
-    species i gets a Gaussian increment of variance ``kick_variance[i]`` = 2 D_i tau (Box-Muller
-    from the wall stream, ``rng_state`` entry 5 advances); ``energy[i]`` += the kinetic energy
-    given to species i (in place)."""
+    species i gets a Gaussian increment of variance ``kick_variance[i]`` = 2 D_i tau (the
+    ziggurat of :func:`granmix.dsmc._kernels.fill_normals` on the wall stream, one slot per
+    component of the particles kicked, the rare second tries after the last slot; ``normals``
+    is scratch space of at least N d doubles; ``rng_state`` entry 5 advances); ``energy[i]``
+    += the kinetic energy given to species i (in place)."""
     key = rng_state[2]
-    n = rng_state[5]
+    slot = rng_state[5]
+    kicked = 0
     for i in range(off.shape[0] - 1):
-        s = np.sqrt(kick_variance[i])
-        if s == 0.0:
+        if kick_variance[i] > 0.0:
+            kicked += (off[i + 1] - off[i]) * d
+    if kicked == 0:
+        return
+    z = normals[:kicked]
+    rng_state[5] = fill_normals(key, slot, slot + np.uint64(kicked), z)
+    j = 0
+    for i in range(off.shape[0] - 1):
+        if kick_variance[i] <= 0.0:
             continue
-        m = masses[i]
+        s = np.sqrt(kick_variance[i])
         e = 0.0
         for a in range(off[i], off[i + 1]):
-            k = 0
-            while k < d:
-                g1, g2 = _normal_pair(key, n)
-                n += _TWO
-                dv = s * g1
+            for k in range(d):
+                dv = s * z[j]
+                j += 1
                 e += dv * (2.0 * V[a, k] + dv)
                 V[a, k] += dv
-                if k + 1 < d:
-                    dv = s * g2
-                    e += dv * (2.0 * V[a, k + 1] + dv)
-                    V[a, k + 1] += dv
-                k += 2
-        energy[i] += 0.5 * m * e
-    rng_state[5] = n
+        energy[i] += 0.5 * masses[i] * e

@@ -35,7 +35,7 @@ from ..io import atomic_write_json, atomic_write_text, make_folder
 from ..mixture import Mixture, ParameterError
 from .parallel import run_tasks
 from .segregation import SONINE_ORDER, run_segregation
-from .slab import SlabConfig, check_slab_memory
+from .slab import SLAB_KERNEL_VERSION, SlabConfig, check_slab_memory
 
 __all__ = ["run_segregation_map", "map_configs", "sign_agreement", "MAP_FIELDS",
            "APPROXIMATIONS"]
@@ -83,6 +83,11 @@ def _stored(folder: Path, config: SlabConfig) -> dict | None:
     if summary.get("config") != json.loads(json.dumps(config.as_dict())):
         raise ParameterError(f"{folder} holds the result of another slab configuration: use "
                              "another --out for these settings (or remove that folder)")
+    if summary.get("slab_kernel_version") != SLAB_KERNEL_VERSION:
+        raise ParameterError(f"{folder} holds a result of slab kernel version "
+                             f"{summary.get('slab_kernel_version')} (this is version "
+                             f"{SLAB_KERNEL_VERSION}): use another --out (or remove that "
+                             "folder)")
     return summary
 
 

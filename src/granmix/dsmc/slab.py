@@ -41,6 +41,9 @@ The transient (``transient`` time units) is cut into chunks of at most one block
 step boundary sees the second-order state). After every stage the particle state, the
 random state (six integers) and the block sums so far are written atomically to the
 checkpoint; a resumed run continues to exactly the numbers of a straight run.
+
+``benchmarks/dsmc_slab.py`` drives the private ``_Stepper`` and the kernels one by one to time
+each part of the step (tests/test_architecture.py allows it).
 """
 
 from __future__ import annotations
@@ -63,8 +66,11 @@ from .run import _sigmas, replica_generator
 __all__ = ["SlabConfig", "SlabResult", "run_slab", "WALLS", "SLAB_KERNEL_VERSION",
            "mean_free_path_factor", "slab_bytes_per_particle", "diffusion_time_estimate"]
 
-#: recorded with every slab result (bump when the simulated process changes)
-SLAB_KERNEL_VERSION = 1
+#: recorded with every slab result and part of the checkpoint fingerprint (bump when the
+#: simulated process or its random numbers change). 2: normal numbers by the ziggurat, the
+#: thermostat's kick of dt between two collision half-steps (was dt/2 on each side of the
+#: collisions), samples taken inside the merged stream
+SLAB_KERNEL_VERSION = 2
 WALLS = ("diffuse", "specular")
 
 
@@ -75,8 +81,9 @@ def mean_free_path_factor(dimension: int) -> float:
 
 
 def slab_bytes_per_particle(dimension: int) -> float:
-    """Estimated memory per simulated particle: height, velocity, sort index and a margin."""
-    return 1.5 * (8 + 8 * int(dimension) + 8)
+    """Estimated memory per simulated particle: height, velocity, sort index, the
+    thermostat's normal numbers and a margin."""
+    return 1.5 * (8 + 16 * int(dimension) + 8)
 
 
 @dataclass(frozen=True)
@@ -302,8 +309,9 @@ class SlabConfig:
         return d
 
     def fingerprint(self) -> str:
-        """Hash of the configuration: a checkpoint is only resumed by the same one."""
-        text = json.dumps(self.as_dict(), sort_keys=True)
+        """Hash of the configuration and of :data:`SLAB_KERNEL_VERSION`: a checkpoint is only
+        resumed by the same configuration and kernel."""
+        text = json.dumps({**self.as_dict(), "kernel": SLAB_KERNEL_VERSION}, sort_keys=True)
         return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
@@ -399,52 +407,66 @@ class _Stepper:
         self.order = np.zeros(state.Z.shape[0], dtype=np.int64)
         self.walls_t = np.array(config.wall_temperatures, dtype=float)
         self.diffuse = 1 if config.walls == "diffuse" else 0
-        self.kick_variance = config.thermostat_diffusivities() * config.dt  # 2 D_i (dt/2)
+        self.kick_variance = 2.0 * config.thermostat_diffusivities() * config.dt  # 2 D_i dt
         self.thermostat = config.thermostat_temperature is not None
+        # scratch space of the thermostat's normal numbers (one per velocity component)
+        self.normals = np.empty(state.V.size if self.thermostat else 0)
+        self._no_sample = np.zeros((0, 2, SK.NSUM))
 
-    def stream(self, dt: float, wall_sums: np.ndarray) -> None:
+    def stream(self, dt: float, wall_sums: np.ndarray, sums: np.ndarray | None = None) -> None:
+        """Free flight for dt; with ``sums``, every particle is sampled at half time."""
         SK.stream(self.s.Z, self.s.V, self.d, self.s.off, self.masses, dt,
                   float(self.c.height), float(self.c.gravity), self.diffuse, self.walls_t,
-                  self.s.rng_state, wall_sums)
+                  self.s.rng_state, wall_sums, self._no_sample if sums is None else sums,
+                  float(self.c.height) / self.c.nbins)
 
     def collide(self, loss: np.ndarray, heat: np.ndarray | None = None) -> None:
-        """The velocity part of the step: [thermostat dt/2], collisions for dt,
-        [thermostat dt/2] (``heat[i]`` += thermostat energy given to species i)."""
+        """The velocity part of the step: collisions for dt, or with the thermostat
+        collisions for dt/2, its kicks for dt, collisions for dt/2 (``heat[i]`` += thermostat
+        energy given to species i). The collision process is memoryless, so two runs of
+        dt/2 are one of dt; the split puts the kicks at the symmetric point of the step."""
         heat = np.zeros(2) if heat is None else heat
-        if self.thermostat:
-            SK.thermostat_kicks(self.s.V, self.d, self.s.off, self.masses, self.kick_variance,
-                                self.s.rng_state, heat)
         SK.sort_into_cells(self.s.Z, self.s.off, self.c.dz, self.c.cells, self.start,
                            self.order)
         cls_i, cls_j, cls_k, cls_alpha = self.cls
+        if not self.thermostat:
+            SK.collide_cells(self.s.V, self.d, self.masses, self.start, self.order, cls_i,
+                             cls_j, cls_k, cls_alpha, self.c.dt, self.s.rng_state,
+                             self.s.counts, loss)
+            return
+        half = 0.5 * self.c.dt
         SK.collide_cells(self.s.V, self.d, self.masses, self.start, self.order, cls_i, cls_j,
-                         cls_k, cls_alpha, self.c.dt, self.s.rng_state, self.s.counts, loss)
-        if self.thermostat:
-            SK.thermostat_kicks(self.s.V, self.d, self.s.off, self.masses, self.kick_variance,
-                                self.s.rng_state, heat)
+                         cls_k, cls_alpha, half, self.s.rng_state, self.s.counts, loss)
+        SK.thermostat_kicks(self.s.V, self.d, self.s.off, self.masses, self.kick_variance,
+                            self.s.rng_state, heat, self.normals)
+        SK.collide_cells(self.s.V, self.d, self.masses, self.start, self.order, cls_i, cls_j,
+                         cls_k, cls_alpha, half, self.s.rng_state, self.s.counts, loss)
 
     def run(self, steps: int, sample_every: int | None, sums: np.ndarray,
             wall_sums: np.ndarray, loss: np.ndarray, heat: np.ndarray | None = None) -> int:
         """``steps`` Strang steps (half-streams merged), sampling after every
-        ``sample_every``-th one (None: no samples); returns the number of samples."""
+        ``sample_every``-th one (None: no samples; the sample is taken inside the merged
+        stream, at the step boundary); returns the number of samples."""
         dt = self.c.dt
         samples = 0
         heat = np.zeros(2) if heat is None else heat
         if steps <= 0:
             return 0
+        dzb = float(self.c.height) / self.c.nbins
         self.stream(0.5 * dt, wall_sums)
         for k in range(1, steps + 1):
             self.collide(loss, heat)
-            if k == steps or (sample_every and k % sample_every == 0):
+            sample = bool(sample_every) and k % sample_every == 0
+            if k == steps:
                 self.stream(0.5 * dt, wall_sums)
-                if sample_every and k % sample_every == 0:
-                    SK.sample_bins(self.s.Z, self.s.V, self.d, self.s.off,
-                                   float(self.c.height) / self.c.nbins, self.c.nbins, sums)
-                    samples += 1
-                if k < steps:
-                    self.stream(0.5 * dt, wall_sums)
+                if sample:
+                    SK.sample_bins(self.s.Z, self.s.V, self.d, self.s.off, dzb, self.c.nbins,
+                                   sums)
+            elif sample:
+                self.stream(dt, wall_sums, sums)
             else:
                 self.stream(dt, wall_sums)
+            samples += sample
         self.s.steps += steps
         return samples
 
