@@ -99,6 +99,14 @@ def test_segregation_map_runs_every_point_writes_the_map_and_resumes(tmp_path, c
     err = capsys.readouterr().err
     assert "another slab configuration" in err and "Traceback" not in err
     assert [(out / r["folder"] / "result.json").stat().st_mtime_ns for r in rows] == stamps
+    # a result of another slab kernel version (its process or random numbers differ): refused
+    path = out / rows[0]["folder"] / "result.json"
+    summary = json.loads(path.read_text())
+    summary["slab_kernel_version"] = 1
+    path.write_text(json.dumps(summary))
+    assert granmix_main([*args, "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert "slab kernel version 1" in err and "Traceback" not in err
 
 
 def test_segregation_map_refuses_bad_input_in_one_line(tmp_path, capsys):
