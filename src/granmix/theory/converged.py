@@ -46,10 +46,11 @@ it).
 
 from __future__ import annotations
 
+import dataclasses
 import os
 import warnings
 from concurrent.futures import ThreadPoolExecutor
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 import scipy.linalg
@@ -138,6 +139,9 @@ class ConvergedPoint:
     diffusion_residual: float
     cutoff_change: float
     cutoff: tuple[float, float]
+    #: (A operator without its constraint row, Gram matrix, zeta, x_1) of a solve whose
+    #: stability is not yet judged (:func:`_judge_stability`); None once it is
+    stability_input: tuple | None = field(default=None, repr=False, compare=False)
 
     def distribution(self, species: int, v: np.ndarray) -> np.ndarray:
         """phi_i(v) (normalized to 1; units n = T = 1), zero beyond the grid."""
@@ -253,19 +257,30 @@ class _Operators:
             ))
 
     # ---------------------------------------------------------------- HCS
-    def hcs_residual(self, u, zeta, x):
+    def _contractions(self, u):
+        """F_ij = T0_ij contracted with phi_i on its first slot, a (k, b) matrix per ordered
+        pair: the residual is built from F_ij @ phi_j and the Jacobian's phi_j-blocks are
+        F_ij, so one linearization computes them once."""
+        return {(i, j): self.tables[i, j][0].first(u[i]) for i in (0, 1) for j in (0, 1)}
+
+    def _residual(self, F, u, zeta, x):
         m = self.geom.mass
         out = []
         for i in (0, 1):
             r = zeta * (self.one[i]["drift"] @ u[i])
             for j in (0, 1):
-                r = r - x[j] * (self.tables[i, j][0].first(u[i]) @ u[j])
+                r = r - x[j] * (F[i, j] @ u[j])
             out.append(r)
         cons = [self.one[0]["mass"] @ u[0] - 1.0, self.one[1]["mass"] @ u[1] - 1.0,
                 sum(x[i] * m[i] * (self.one[i]["energy"] @ u[i]) for i in (0, 1)) / self.d - 1.0]
         return np.concatenate(out + [np.array(cons)])
 
-    def hcs_jacobian(self, u, zeta, x):
+    def hcs_residual(self, u, zeta, x):
+        return self._residual(self._contractions(u), u, zeta, x)
+
+    def hcs_linearization(self, u, zeta, x):
+        """(residual, Jacobian, F) at (u, zeta): F of :meth:`_contractions`."""
+        F = self._contractions(u)
         K = [b.size for b in self.bases]
         J = np.zeros((K[0] + K[1] + 3, K[0] + K[1] + 1))
         off = (0, K[0])
@@ -274,44 +289,53 @@ class _Operators:
             J[rows, off[i]:off[i] + K[i]] += zeta * self.one[i]["drift"]
             J[rows, -1] = self.one[i]["drift"] @ u[i]
             for j in (0, 1):
-                t0 = self.tables[i, j][0]
-                J[rows, off[i]:off[i] + K[i]] -= x[j] * t0.second(u[j])
-                J[rows, off[j]:off[j] + K[j]] -= x[j] * t0.first(u[i])
+                J[rows, off[i]:off[i] + K[i]] -= x[j] * self.tables[i, j][0].second(u[j])
+                J[rows, off[j]:off[j] + K[j]] -= x[j] * F[i, j]
         r0 = K[0] + K[1]
         m = self.geom.mass
         J[r0, :K[0]] = self.one[0]["mass"]
         J[r0 + 1, K[0]:-1] = self.one[1]["mass"]
         J[r0 + 2, :K[0]] = x[0] * m[0] * self.one[0]["energy"] / self.d
         J[r0 + 2, K[0]:-1] = x[1] * m[1] * self.one[1]["energy"] / self.d
-        return J
+        return self._residual(F, u, zeta, x), J, F
+
+    def hcs_jacobian(self, u, zeta, x):
+        return self.hcs_linearization(u, zeta, x)[1]
 
     def solve_hcs(self, u, zeta, x, zeta_unit, max_iter=30):
+        """Newton's method from (u, zeta) (least-squares steps: the system has more rows than
+        unknowns); stops when the relative change is below :data:`HCS_TOLERANCE`. The
+        linearization at the solution is kept for :meth:`hcs_x_derivative`."""
         K0 = self.bases[0].size
         converged = False
         it = 0
+        R, J, F = self.hcs_linearization(u, zeta, x)
         while it < max_iter:
             it += 1
-            R = self.hcs_residual(u, zeta, x)
-            J = self.hcs_jacobian(u, zeta, x)
             step = _solve_consistent(J, -R)
             u = (u[0] + step[:K0], u[1] + step[K0:-1])
             zeta = zeta + step[-1]
             change = max(abs(step[-1]) / zeta_unit,
                          np.max(np.abs(step[:K0])) / np.max(np.abs(u[0])),
                          np.max(np.abs(step[K0:-1])) / np.max(np.abs(u[1])))
+            R, J, F = self.hcs_linearization(u, zeta, x)
             if not np.isfinite(change):
                 break
             if change < HCS_TOLERANCE:
                 converged = True
                 break
-        R = self.hcs_residual(u, zeta, x)
+        self._at_solution = (u, zeta, J, F)
         return u, zeta, it, float(np.max(np.abs(R))), converged
 
     def hcs_x_derivative(self, u, zeta, x):
         """d(phi_1, phi_2, zeta)/d x_1 along the HCS (implicit differentiation)."""
-        J = self.hcs_jacobian(u, zeta, x)
+        kept = getattr(self, "_at_solution", None)
+        if kept is not None and kept[0] is u and kept[1] == zeta:
+            J, F = kept[2], kept[3]
+        else:
+            _, J, F = self.hcs_linearization(u, zeta, x)
         # the residual is linear in (x_1, x_2): its x_1-derivative is a difference
-        dR = self.hcs_residual(u, zeta, (1.0, 0.0)) - self.hcs_residual(u, zeta, (0.0, 1.0))
+        dR = self._residual(F, u, zeta, (1.0, 0.0)) - self._residual(F, u, zeta, (0.0, 1.0))
         dz = _solve_consistent(J, -dR)
         K0 = self.bases[0].size
         return (dz[:K0], dz[K0:-1]), float(dz[-1])
@@ -482,13 +506,44 @@ def solve_point(mixture: Mixture, level: int = DEFAULT_LEVEL) -> ConvergedPoint:
     gamma_m = geom.temperature
     zeta_m = float(h_m.zeta_star) * nu
     cutoffs = _first_cutoffs(geom, gamma_m, zeta_m)
-    p = _solve_on_grid(geom, nu, gamma_m, zeta_m, cutoffs, level)
+    # Only the accepted solve's stability is judged (an eigenvalue problem per solve was a
+    # sixth of a cached point's time). A point flagged in any way is widened again from the
+    # same solves, each judged as it comes (a judged solve has NaN coefficients, which the
+    # comparisons skip), so that it ends as a fully judged widening would.
+    raw: list[ConvergedPoint] = []
+
+    def unjudged(k, c):
+        p = _solve_on_grid(geom, nu, gamma_m, zeta_m, c, level, judge=False)
+        raw.append(dataclasses.replace(p))  # untouched copy: the widening sets fields of p
+        return p
+
+    def judged(k, c):
+        if k < len(raw):
+            p = raw[k]
+            _judge_stability(p)
+            return p
+        return _solve_on_grid(geom, nu, gamma_m, zeta_m, c, level, judge=True)
+
+    p = _widen(unjudged, cutoffs)
+    if not p.flags:
+        _judge_stability(p)
+    if p.flags:
+        p = _widen(judged, cutoffs)
+    return p
+
+
+def _widen(solve, cutoffs) -> ConvergedPoint:
+    """``solve(k, cutoffs)`` on the first ranges (k = 0) and on ranges 1.5 times wider
+    (k = 1, 2, ...) until two successive solutions agree (:func:`cutoff_change`)."""
+    k = 0
+    p = solve(k, cutoffs)
     while True:
         if max(cutoffs) >= MAX_CUTOFF:
             p.flags |= FLAG_NOT_CONVERGED
             break
         cutoffs = [min(MAX_CUTOFF, c * _GROWTH) for c in cutoffs]
-        wider = _solve_on_grid(geom, nu, gamma_m, zeta_m, cutoffs, level)
+        k += 1
+        wider = solve(k, cutoffs)
         change = cutoff_change(p, wider)
         p = wider
         p.cutoff_change = change
@@ -499,9 +554,32 @@ def solve_point(mixture: Mixture, level: int = DEFAULT_LEVEL) -> ConvergedPoint:
     return p
 
 
-def _solve_on_grid(geom, nu, gamma_m, zeta_m, cutoffs, level) -> ConvergedPoint:
+def _judge_stability(p: ConvergedPoint) -> None:
+    """Flags and NaN of an unstable normal solution (the Sonine tests' counterpart), and of a
+    D* that is not positive, from ``p.stability_input`` (in place)."""
+    op_a, gram, zeta, x1 = p.stability_input
+    p.stability_input = None
+    stable_a, stable_bc = _stability(op_a, gram, zeta)
+    if not stable_bc:
+        p.flags |= FLAG_UNSTABLE
+    if not stable_a:
+        p.flags |= FLAG_UNSTABLE_DIFFUSION
+    if not stable_bc:
+        p.D_p_star = p.D_prime_star = p.thermal_diffusion_factor = np.nan
+        if 0 < x1 < 1:
+            p.D_star = np.nan
+    if not stable_a:
+        p.D_star = p.thermal_diffusion_factor = np.nan
+    if np.isfinite(p.D_star) and not p.D_star > 0:
+        p.flags |= FLAG_NEGATIVE_D
+        p.D_star = p.thermal_diffusion_factor = np.nan
+
+
+def _solve_on_grid(geom, nu, gamma_m, zeta_m, cutoffs, level,
+                   judge: bool = True) -> ConvergedPoint:
     """One solve on the speed ranges ``cutoffs``, Newton's method started from the Maxwellian
-    HCS on every range. Starting a wider range from the narrower range's solution (fitted)
+    HCS on every range; ``judge``: its stability judged (:func:`_judge_stability`), else left
+    for the caller. Starting a wider range from the narrower range's solution (fitted)
     was measured and left out: it saves 2-5 ms of a cached point (2 Newton steps), but D* of
     the mu = 5 tracer of Fig. 3 then moves by 2-3e-9 relative, beyond the 4-6e-10 that
     rounding-level changes of the tables give (presumably coefficients that Newton's lstsq
@@ -527,14 +605,7 @@ def _solve_on_grid(geom, nu, gamma_m, zeta_m, cutoffs, level) -> ConvergedPoint:
     yb, yc = z_bc[:n], z_bc[n:]
     Ma, ya = a_system(yb, yc)
     za, res_a = _lstsq(Ma, ya)
-    # stability of the normal solution (the Sonine tests' counterpart): the operators of
-    # the families without their momentum modes, eigenvalues (e_F - (d+1)/2) zeta
-    stable_a, stable_bc = _stability(Ma[:n], gram, zeta)
     x1, x2 = x
-    if not stable_bc:
-        flags |= FLAG_UNSTABLE
-    if not stable_a:
-        flags |= FLAG_UNSTABLE_DIFFUSION
     K0 = bases[0].size
 
     def moment(i, coef, power):
@@ -561,22 +632,19 @@ def _solve_on_grid(geom, nu, gamma_m, zeta_m, cutoffs, level) -> ConvergedPoint:
         unit2 = m[1] * nu / d
         Dp, Dq = (unit2 * x2 * flux[f][1] for f in "BC")
         lam = unit2 * flux["C"][1] / x1 / D
-    if not stable_bc:
-        Dp = Dq = lam = np.nan
-        if 0 < x1 < 1:
-            D = np.nan
-    if not stable_a:
-        D = lam = np.nan
-    if np.isfinite(D) and not D > 0:
-        flags |= FLAG_NEGATIVE_D
-        D = lam = np.nan
-    return ConvergedPoint(
+    p = ConvergedPoint(
         bases=bases, phi=u, d_phi=du, zeta=float(zeta), d_zeta=float(dzeta), nu0=float(nu),
         gamma=gam, d_gamma=dgam, a2=(a2[0], a2[1]), d_a2=(da2[0], da2[1]), D_star=float(D),
         D_p_star=float(Dp), D_prime_star=float(Dq), thermal_diffusion_factor=float(lam),
         flags=flags, hcs_iterations=iters, hcs_residual=res_hcs,
         diffusion_residual=max(res_bc, res_a), cutoff_change=np.nan,
-        cutoff=(bases[0].c_max, bases[1].c_max))
+        cutoff=(bases[0].c_max, bases[1].c_max),
+        # stability of the normal solution: the operators of the families without their
+        # momentum modes, eigenvalues (e_F - (d+1)/2) zeta
+        stability_input=(Ma[:n], gram, zeta, x1))
+    if judge:
+        _judge_stability(p)
+    return p
 
 
 def _hcs_of(points: list[ConvergedPoint], x1, shape, maxwellian) -> HomogeneousCoolingState:
