@@ -258,3 +258,17 @@ def test_table_cache_returns_the_same_arrays_and_respects_its_bound(monkeypatch)
     assert (info["entries"], info["bytes"]) == (0, 0)
     speed_grid.clear_table_cache()
     assert speed_grid.table_cache_info()["entries"] == 0
+
+
+@pytest.mark.parametrize("d", [2, 3])
+def test_basis_at_the_nodes_is_the_design_matrix_bit_for_bit(d):
+    """SpeedBasis.at_nodes (scipy's sparse design matrices and the derivative formula) gives
+    exactly the numbers of SpeedBasis.design (dense BSpline evaluation), on grids of several
+    scales, ranges and sizes: the converged solution's results do not depend on which."""
+    for scale, c_max, intervals, outer in ((0.3, 6.5, 26, 4), (1.0, 13.25, 53, 4),
+                                           (1.7, 9.75, 39, 8), (2.9, 40.0, 160, 4)):
+        b = SpeedBasis(d, scale, c_max, intervals, outer)
+        v = b.nodes[0]
+        E, Ed = b.at_nodes
+        np.testing.assert_array_equal(E, b.design(v))
+        np.testing.assert_array_equal(Ed, b.design(v, 1))
