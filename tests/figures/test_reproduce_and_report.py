@@ -19,7 +19,7 @@ CHROMIUM = next((shutil.which(n) for n in ("chromium", "chromium-browser", "goog
 
 
 def test_fifteen_figures_in_paper_order_then_ours():
-    assert [s.number for s in FIGURES] == list(range(1, 18))
+    assert [s.number for s in FIGURES] == list(range(1, 21))
     assert figure_by_name("4").name == "fig04_D_alpha"
     with pytest.raises(KeyError, match="unknown figure"):
         figure_by_name("fig99")

@@ -188,7 +188,8 @@ def run_segregation_map(base: SlabConfig, mixtures: Mixture, out: str | Path, *,
               keys=[f"granmix-slab-{configs[k][1].fingerprint()}" for k in todo],
               on_result=finished)
     rows = [_row(k, name, config, summaries[k]) for k, (name, config) in enumerate(configs)]
-    result = {"granmix_version": __version__, "command": "segregation-map",
+    result = {"granmix_version": __version__, "slab_kernel_version": SLAB_KERNEL_VERSION,
+              "command": "segregation-map",
               "points": rows, "sign_agreement": sign_agreement(rows),
               "regime_rule": "a point's regime is its run's (Lambda beyond 2 errors of 0, "
                              "docs/segregation_dsmc.md); a run that is not a result counts "

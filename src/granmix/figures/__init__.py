@@ -4,8 +4,9 @@
 paper's order; :data:`GROUPS` maps a group name to the module whose ``compute(quick)`` provides
 the data of its figures. Figures after the paper's 15 go beyond it (Fig. 16: convergence of the
 Sonine expansion; Fig. 17: the error of the Sonine approximations against the converged
-solution). :func:`granmix.figures.reproduce.reproduce` writes PNG, PDF and CSV of
-each and :mod:`granmix.figures.report` the HTML report.
+solution; Figs. 18-20: the slab DSMC of thermal-diffusion segregation).
+:func:`granmix.figures.reproduce.reproduce` writes PNG, PDF and CSV of each and
+:mod:`granmix.figures.report` the HTML report.
 """
 
 from __future__ import annotations
@@ -17,6 +18,7 @@ from . import (
     phase,
     segregation,
     self_diffusion,
+    slab_dsmc,
     sonine_error,
     tracer,
 )
@@ -31,6 +33,7 @@ GROUPS = {
     "phase": phase,
     "convergence": convergence,  # Fig. 16, beyond the paper (issue 5)
     "sonine_error": sonine_error,  # Fig. 17, beyond the paper (issue 13)
+    "slab_dsmc": slab_dsmc,  # Figs. 18-20, beyond the paper (issue 12)
 }
 
 FIGURES: list[FigureSpec] = [spec for module in GROUPS.values() for spec in module.FIGURES]
