@@ -54,9 +54,11 @@ assert n == 39, f"{n} shipped DSMC points, expected 39"
 import json
 conv = json.loads((pkg / "figures" / "converged_reference.json").read_text())["points"]
 assert len(conv) > 100, f"{len(conv)} shipped converged points"
+slab = json.loads((pkg / "figures" / "slab_reference.json").read_text())
+assert slab["runs"] == 82, f"{slab['runs']} shipped slab runs, expected 82"
 assert (d.read_text("licenses/LICENSE") or d.read_text("LICENSE") or "").startswith("BSD 3-Clause")
 print("version", granmix.__version__, "| py.typed | 39 shipped DSMC points |", len(conv),
-      "shipped converged points | LICENSE in the metadata")
+      "shipped converged points | 82 shipped slab runs | LICENSE in the metadata")
 '
 
 step "granmix --version"
