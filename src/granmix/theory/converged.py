@@ -517,16 +517,18 @@ def solve_point(mixture: Mixture, level: int = DEFAULT_LEVEL) -> ConvergedPoint:
         raw.append(dataclasses.replace(p))  # untouched copy: the widening sets fields of p
         return p
 
+    verdicts: dict[int, tuple[bool, bool]] = {}
+
     def judged(k, c):
         if k < len(raw):
             p = raw[k]
-            _judge_stability(p)
+            _judge_stability(p, verdicts.get(k))
             return p
         return _solve_on_grid(geom, nu, gamma_m, zeta_m, c, level, judge=True)
 
     p = _widen(unjudged, cutoffs)
     if not p.flags:
-        _judge_stability(p)
+        verdicts[len(raw) - 1] = _judge_stability(p)
     if p.flags:
         p = _widen(judged, cutoffs)
     return p
@@ -554,12 +556,14 @@ def _widen(solve, cutoffs) -> ConvergedPoint:
     return p
 
 
-def _judge_stability(p: ConvergedPoint) -> None:
+def _judge_stability(p: ConvergedPoint,
+                     verdict: tuple[bool, bool] | None = None) -> tuple[bool, bool]:
     """Flags and NaN of an unstable normal solution (the Sonine tests' counterpart), and of a
-    D* that is not positive, from ``p.stability_input`` (in place)."""
+    D* that is not positive, from ``p.stability_input`` (in place); ``verdict``: the
+    (stable A, stable (B, C)) of this solve if already known. Returns the verdict."""
     op_a, gram, zeta, x1 = p.stability_input
     p.stability_input = None
-    stable_a, stable_bc = _stability(op_a, gram, zeta)
+    stable_a, stable_bc = verdict if verdict is not None else _stability(op_a, gram, zeta)
     if not stable_bc:
         p.flags |= FLAG_UNSTABLE
     if not stable_a:
@@ -573,6 +577,7 @@ def _judge_stability(p: ConvergedPoint) -> None:
     if np.isfinite(p.D_star) and not p.D_star > 0:
         p.flags |= FLAG_NEGATIVE_D
         p.D_star = p.thermal_diffusion_factor = np.nan
+    return stable_a, stable_bc
 
 
 def _solve_on_grid(geom, nu, gamma_m, zeta_m, cutoffs, level,
