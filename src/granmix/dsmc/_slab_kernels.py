@@ -96,8 +96,6 @@ HITS, ENERGY = 0, 1
 #: the walls (first axis of ``wall_sums``)
 BOTTOM, TOP = 0, 1
 
-_TWO_PI = 2.0 * np.pi
-
 
 @njit(cache=True, inline="always")
 def _bottom_crossing(z, vz, g):

@@ -275,9 +275,6 @@ class _Operators:
                 sum(x[i] * m[i] * (self.one[i]["energy"] @ u[i]) for i in (0, 1)) / self.d - 1.0]
         return np.concatenate(out + [np.array(cons)])
 
-    def hcs_residual(self, u, zeta, x):
-        return self._residual(self._contractions(u), u, zeta, x)
-
     def hcs_linearization(self, u, zeta, x):
         """(residual, Jacobian, F) at (u, zeta): F of :meth:`_contractions`."""
         F = self._contractions(u)
@@ -298,9 +295,6 @@ class _Operators:
         J[r0 + 2, :K[0]] = x[0] * m[0] * self.one[0]["energy"] / self.d
         J[r0 + 2, K[0]:-1] = x[1] * m[1] * self.one[1]["energy"] / self.d
         return self._residual(F, u, zeta, x), J, F
-
-    def hcs_jacobian(self, u, zeta, x):
-        return self.hcs_linearization(u, zeta, x)[1]
 
     def solve_hcs(self, u, zeta, x, zeta_unit, max_iter=30):
         """Newton's method from (u, zeta) (least-squares steps: the system has more rows than
