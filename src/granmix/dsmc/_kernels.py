@@ -237,10 +237,9 @@ def _ziggurat_tables(layers: int = 256) -> tuple[float, np.ndarray, np.ndarray]:
 #: abscissa U X_k is inside strip k's inner rectangle when U < X_{k+1}/X_k
 _ZIG_R, _ZIG_X, _ZIG_F = _ziggurat_tables()
 _ZIG_RATIO = np.append(_ZIG_X[1:] / _ZIG_X[:-1], 0.0)
-if config.DISABLE_JIT:
-    _MASK8, _S8, _S11N = 255, 8, 11
-else:
-    _MASK8, _S8, _S11N = np.uint64(255), np.uint64(8), np.uint64(11)
+# plain integers without the JIT (numpy uint64 scalars warn on wrap-around), uint64 with it
+_MASK8, _S8, _S11N = ((255, 8, 11) if config.DISABLE_JIT
+                      else (np.uint64(255), np.uint64(8), np.uint64(11)))
 
 
 @njit(cache=True)

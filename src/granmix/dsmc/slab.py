@@ -456,7 +456,7 @@ class _Stepper:
         self.stream(0.5 * dt, wall_sums)
         for k in range(1, steps + 1):
             self.collide(loss, heat)
-            sample = bool(sample_every) and k % sample_every == 0
+            sample = sample_every is not None and sample_every > 0 and k % sample_every == 0
             if k == steps:
                 self.stream(0.5 * dt, wall_sums)
                 if sample:

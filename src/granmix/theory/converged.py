@@ -555,6 +555,8 @@ def _judge_stability(p: ConvergedPoint,
     """Flags and NaN of an unstable normal solution (the Sonine tests' counterpart), and of a
     D* that is not positive, from ``p.stability_input`` (in place); ``verdict``: the
     (stable A, stable (B, C)) of this solve if already known. Returns the verdict."""
+    if p.stability_input is None:
+        raise ValueError("this solve's stability was judged already")
     op_a, gram, zeta, x1 = p.stability_input
     p.stability_input = None
     stable_a, stable_bc = verdict if verdict is not None else _stability(op_a, gram, zeta)
