@@ -3,11 +3,13 @@
 1. Collisions per second of the slab (the whole step: free flight with the walls, cell sort,
    collisions, thermostat, sampling; `granmix.dsmc.slab.run_slab`) and of the homogeneous
    kernel (`granmix.dsmc.run.advance`) at the same N, mixture and alpha, in the same run, one
-   core each (NUMBA_NUM_THREADS = 1), and their ratio. Issue 12's goal: the slab >= 50 % of
-   the homogeneous rate. Then where a slab step's time goes: each kernel of the step timed
-   alone (private names of granmix.dsmc.slab and _slab_kernels, allowed for this file by
-   tests/test_architecture.py), per step and per particle, and the rate of the collision
-   kernel by itself.
+   core each (NUMBA_NUM_THREADS = 1), and their ratio, at the default time step and at the
+   other ones of the Delta t study of Lambda (0.2, 0.5, 0.8 of the cold-wall mean free time:
+   the per-particle passes of a step are a fixed cost, so the rate grows with the step).
+   Issue 12's goal: the slab >= 50 % of the homogeneous rate. Then where a slab step's time
+   goes: each kernel of the step timed alone (private names of granmix.dsmc.slab and
+   _slab_kernels, allowed for this file by tests/test_architecture.py), per step and per
+   particle, and the rate of the collision kernel by itself.
 2. Wall time for Lambda to 2 % standard error at x_1 = 0.5, m_1/m_2 = 2, alpha = 0.9 on
    2 cores: two independent slab runs (seeds 1, 2; walls 3/1, thermostat T_TH = 2, H = 20,
    N = 40000, the set-up of the granular tables of docs/segregation_dsmc.md) in parallel,
@@ -25,6 +27,7 @@ import os
 os.environ.setdefault("NUMBA_NUM_THREADS", "1")
 
 import argparse
+import dataclasses
 import math
 import time
 
@@ -35,7 +38,13 @@ from granmix.dsmc import _slab_kernels as SK
 from granmix.dsmc.parallel import run_tasks
 from granmix.dsmc.run import RunConfig, advance, build_system, start_block
 from granmix.dsmc.segregation import summarize
-from granmix.dsmc.slab import SlabConfig, _Stepper, initial_state, run_slab
+from granmix.dsmc.slab import (
+    TIME_STEP_FRACTION,
+    SlabConfig,
+    _Stepper,
+    initial_state,
+    run_slab,
+)
 
 
 def homogeneous_rate(mix: Mixture, particles: int, reduced_time: float) -> float:
@@ -69,7 +78,7 @@ def step_breakdown(config: SlabConfig, steps: int = 300) -> dict[str, float]:
                                np.zeros(2))
     st.run(100, config.sample_every, sums, walls, loss, heat)
     cls_i, cls_j, cls_k, cls_alpha = st.cls
-    t = dict.fromkeys(("stream (with samples)", "sort", "collisions", "thermostat"), 0.0)
+    t = dict.fromkeys(("stream (with samples)", "sort", "collisions and kicks"), 0.0)
 
     def timed(key, f, *args):
         t0 = time.perf_counter()
@@ -77,17 +86,11 @@ def step_breakdown(config: SlabConfig, steps: int = 300) -> dict[str, float]:
         t[key] += time.perf_counter() - t0
 
     c0 = int(state.counts[0])
-    half = 0.5 * config.dt if st.thermostat else config.dt
-    collide = (SK.collide_cells, state.V, st.d, st.masses, st.start, st.order, cls_i, cls_j,
-               cls_k, cls_alpha, half, state.rng_state, state.counts, loss)
     for k in range(1, steps + 1):
-        timed("sort", SK.sort_into_cells, state.Z, state.off, config.dz, config.cells,
-              st.start, st.order)
-        timed("collisions", *collide)
-        if st.thermostat:
-            timed("thermostat", SK.thermostat_kicks, state.V, st.d, state.off, st.masses,
-                  st.kick_variance, state.rng_state, heat, st.normals)
-            timed("collisions", *collide)
+        timed("sort", st.sort)
+        timed("collisions and kicks", SK.collide_cells, state.V, st.d, st.masses, st.start,
+              cls_i, cls_j, cls_k, cls_alpha, config.dt, state.rng_state, state.counts, loss,
+              st.kick_variance, st.normals, heat)
         timed("stream (with samples)", st.stream, config.dt, walls,
               sums if k % config.sample_every == 0 else None)
     out = {key: v / steps for key, v in t.items()}
@@ -129,7 +132,15 @@ def main() -> None:
     print(f"    slab (walls 3/1, thermostat 2, H = 20, whole step): {slab:.3e} collisions/s "
           f"({slab_coll:.3e} collisions in {slab_wall:.1f} s)")
     print(f"    homogeneous kernel: {homo:.3e} collisions/s")
-    print(f"    slab / homogeneous = {slab / homo:.2f} (goal >= 0.5)")
+    print(f"    slab / homogeneous = {slab / homo:.2f} (goal >= 0.5) at the default "
+          f"time step {short.dt:.4f} ({TIME_STEP_FRACTION:g} of the cold-wall mean free "
+          "time)")
+    tau = short.local_scales()["mean_free_time_min"]
+    for fraction in sorted({0.2, 0.5, 0.8} - {TIME_STEP_FRACTION}):
+        other = dataclasses.replace(short, time_step=fraction * tau)
+        rate = slab_rate(other)[0]
+        print(f"      at {fraction:g} of it: {rate:.3e} collisions/s, slab / homogeneous = "
+              f"{rate / homo:.2f}")
     parts = step_breakdown(short)
     per_step = sum(v for key, v in parts.items() if key != "collisions per step")
     coll = parts["collisions per step"]
@@ -139,8 +150,9 @@ def main() -> None:
         if key != "collisions per step":
             print(f"      {key:22s} {1e3 * v:6.3f} ms  {1e9 * v / n:5.1f} ns/particle  "
                   f"{100 * v / per_step:3.0f} %")
-    print(f"    the collision kernel alone: {coll / parts['collisions']:.3e} collisions/s "
-          f"= {coll / parts['collisions'] / homo:.2f} of the homogeneous kernel")
+    ck = parts["collisions and kicks"]
+    print(f"    the collision kernel (kicks included) alone: {coll / ck:.3e} collisions/s "
+          f"= {coll / ck / homo:.2f} of the homogeneous kernel")
     if args.quick:
         return
     # 2. Lambda to 2 % on 2 cores: two seeds in parallel

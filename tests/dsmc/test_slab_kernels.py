@@ -107,7 +107,8 @@ def test_ziggurat_normal_numbers():
     """The ziggurat (granmix.dsmc._kernels): its 256 strips have equal areas to rounding; 10^6
     numbers pass the KS test against N(0, 1) and have its variance and fourth moment within 5
     standard errors; the tail beyond r (the rejection branch) holds its share 2(1 - Phi(r));
-    the two-pass fill_normals gives exactly the numbers of _normal_slot one by one."""
+    the two-pass fill_normals (two numbers per 64-bit draw) gives exactly the numbers of
+    _normal_half one by one; the walls' one-number form passes the KS test."""
     X, F = K._ZIG_X, K._ZIG_F
     v = X[0] * F[0]
     areas = X[1:-1] * (F[2:] - F[1:-1])
@@ -125,47 +126,83 @@ def test_ziggurat_normal_numbers():
     assert abs(tail - expected) < 5 * math.sqrt(expected)
     assert 0 < int(nxt) - (5 + n) < 0.05 * n  # the second tries follow the slots
 
-    one_by_one = np.empty(2000)
-    m = np.uint64(5 + n)
-    for j in range(2000):
-        one_by_one[j], m = K.normal_slot(key, np.uint64(5 + j), m)
+    # the two-pass fill (an odd count: the last draw's high half unused) against the numbers
+    # one by one, low halves of the draws first, then the high halves
+    count = 4001
+    half = (count + 1) // 2
+    z = np.empty(count)
+    nxt = K.fill_normals(key, np.uint64(5), np.uint64(5 + half), z)
+    one_by_one = np.empty(count)
+    m = np.uint64(5 + half)
+    for j in range(count):
+        high = j >= half
+        one_by_one[j], m = K.normal_half(key, np.uint64(5 + (j - half if high else j)), high, m)
         m = np.uint64(m)  # returned to Python as an int
-    np.testing.assert_array_equal(z[:2000], one_by_one)
+    np.testing.assert_array_equal(z, one_by_one)
+    assert m == nxt and int(nxt) > 5 + half  # some second tries were needed
+    # the 64-bit one-number form (walls) is a normal number too
+    w = np.array([K.normal_slot(key, np.uint64(10**7 + j), np.uint64(10**8 + 3 * j))[0]
+                  for j in range(20000)])
+    assert stats.kstest(w, "norm").pvalue > 1e-3
 
 
 def test_thermostat_kicks_have_the_set_variance_and_their_energy_is_counted():
-    """Kicks of variance 0.04 (species 1) and 0.01 (species 2) on resting particles: every
+    """Kicks of variance 0.04 (species 1) and 0.01 (species 2) on resting particles in 7
+    cells (start from the sort), with the collisions switched off (rate constants 0): every
     component gets N(0, s^2) (KS), components and particles are independent (no correlation
-    between neighbours), and the energy returned is the kinetic energy added."""
-    rng, off, rs = _state(40000, 3)
-    V = np.zeros((40000, 3))
+    between neighbours), every particle is kicked once, and the energy returned is the kinetic
+    energy added."""
+    n, d, ncell = 40000, 3, 7
+    rng, off, rs = _state(n, d)
+    V = np.zeros((n, d))
+    Z = np.sort(rng.random(n) * 3.5)  # sorted by cell within each species
+    start = np.zeros((2, ncell + 1), dtype=np.int64)
+    SK.sort_into_cells(Z, V.copy(), off, 0.5, ncell, start, np.empty(n), np.empty((n, d)),
+                       np.empty(n, dtype=np.int64))
     masses = np.array([2.0, 1.0])
-    energy = np.zeros(2)
-    SK.thermostat_kicks(V, 3, off, masses, np.array([0.04, 0.01]), rs, energy,
-                        np.empty(V.size))
+    energy, loss, counts = np.zeros(2), np.zeros(3), np.zeros(2, dtype=np.int64)
+    cls = (np.array([0, 0, 1]), np.array([0, 1, 1]), np.zeros(3), np.ones(3))
+    SK.collide_cells(V, d, masses, start, *cls, 0.1, rs, counts, loss,
+                     np.array([0.04, 0.01]), np.empty(V.size), energy)
+    assert counts[0] == 0 and not loss.any() and int(rs[5]) > n * d // 2  # 2 per draw
     for i, s in ((0, 0.2), (1, 0.1)):
         v = V[off[i]:off[i + 1]]
         assert stats.kstest(v.ravel() / s, "norm").pvalue > 1e-3
+        assert np.all(v != 0.0)
         assert energy[i] == pytest.approx(0.5 * masses[i] * float(np.sum(v ** 2)), rel=1e-12)
-    flat = V[off[0]:off[1]].ravel()
+    flat = V.ravel()
     assert abs(np.corrcoef(flat[:-1], flat[1:])[0, 1]) < 5 / math.sqrt(flat.size)
+    half = flat.size // 2  # the two numbers of one draw
+    assert abs(np.corrcoef(flat[:half], flat[half:])[0, 1]) < 5 / math.sqrt(half)
 
 
-def test_sort_into_cells_groups_every_particle_once():
+def test_sort_into_cells_orders_every_species_by_cell():
+    """The sort keeps every particle (its height and velocity rows) in its species' block,
+    orders each block by cell (stably: a sorted block is left as it is) and gives the cell
+    boundaries; heights 0, H and just below H land in the first and last cells."""
     rng = np.random.default_rng(2)
     n, ncell, h = 1000, 7, 3.5
     Z = rng.random(n) * h
     Z[:3] = (0.0, h, h - 1e-15)
+    V = rng.standard_normal((n, 3))
     off = np.array([0, 400, n], dtype=np.int64)
-    start = np.zeros(2 * ncell + 1, dtype=np.int64)
-    order = np.zeros(n, dtype=np.int64)
-    SK.sort_into_cells(Z, off, h / ncell, ncell, start, order)
-    assert sorted(order) == list(range(n))
-    for c in range(ncell):
-        for i in range(2):
-            group = order[start[2 * c + i]:start[2 * c + i + 1]]
-            assert np.all((group >= off[i]) & (group < off[i + 1]))
-            assert np.all(np.minimum((Z[group] / (h / ncell)).astype(int), ncell - 1) == c)
+    start = np.zeros((2, ncell + 1), dtype=np.int64)
+    Z2, V2, cell = np.empty(n), np.empty((n, 3)), np.empty(n, dtype=np.int64)
+    SK.sort_into_cells(Z, V, off, h / ncell, ncell, start, Z2, V2, cell)
+    for i in range(2):
+        lo, hi = off[i], off[i + 1]
+        assert start[i, 0] == lo and start[i, ncell] == hi
+        key = np.minimum((Z[lo:hi] / (h / ncell)).astype(int), ncell - 1)
+        perm = lo + np.argsort(key, kind="stable")
+        np.testing.assert_array_equal(Z2[lo:hi], Z[perm])
+        np.testing.assert_array_equal(V2[lo:hi], V[perm])
+        for c in range(ncell):
+            block = Z2[start[i, c]:start[i, c + 1]]
+            assert np.all(np.minimum((block / (h / ncell)).astype(int), ncell - 1) == c)
+    Z3, V3 = np.empty(n), np.empty((n, 3))
+    SK.sort_into_cells(Z2, V2, off, h / ncell, ncell, start, Z3, V3, cell)
+    np.testing.assert_array_equal(Z3, Z2)
+    np.testing.assert_array_equal(V3, V2)
 
 
 def _box(d, alpha, gravity=0.0, walls="specular", n=3000, thermostat=None):

@@ -238,8 +238,31 @@ def _ziggurat_tables(layers: int = 256) -> tuple[float, np.ndarray, np.ndarray]:
 _ZIG_R, _ZIG_X, _ZIG_F = _ziggurat_tables()
 _ZIG_RATIO = np.append(_ZIG_X[1:] / _ZIG_X[:-1], 0.0)
 # plain integers without the JIT (numpy uint64 scalars warn on wrap-around), uint64 with it
-_MASK8, _S8, _S11N = ((255, 8, 11) if config.DISABLE_JIT
-                      else (np.uint64(255), np.uint64(8), np.uint64(11)))
+_MASK8, _S8, _S9, _S11N, _S32N, _MASK32N = (
+    (255, 8, 9, 11, 32, 0xFFFFFFFF) if config.DISABLE_JIT
+    else (np.uint64(255), np.uint64(8), np.uint64(9), np.uint64(11), np.uint64(32),
+          np.uint64(0xFFFFFFFF)))
+_U23 = 2.0 ** -23
+
+
+@njit(cache=True, inline="always")
+def _outside_inner(key, k, x, negative, n):
+    """The rest of a ziggurat try whose abscissa x of strip k fell outside the strip's inner
+    rectangle: the tail beyond r for k = 0 (Marsaglia's exponential rejection, two draws per
+    try), else the wedge test (one draw). Returns (accepted, number, next unused draw)."""
+    if k == 0:
+        while True:
+            e = -np.log(_uniform_pos(key, n)) / _ZIG_R
+            w = -np.log(_uniform_pos(key, n + _ONE))
+            n += _TWO
+            if 2.0 * w > e * e:
+                x = _ZIG_R + e
+                return True, (-x if negative else x), n
+    y = _ZIG_F[k] + _uniform(key, n) * (_ZIG_F[k + 1] - _ZIG_F[k])
+    n += _ONE
+    if y < np.exp(-0.5 * x * x):
+        return True, (-x if negative else x), n
+    return False, 0.0, n
 
 
 @njit(cache=True)
@@ -260,18 +283,9 @@ def _normal_slot(key, slot, n):
         x = np.float64(np.int64(u >> _S11N)) * _U53 * _ZIG_X[k]
         if x < _ZIG_X[k + 1]:
             return (-x if negative else x), n
-        if k == 0:
-            while True:
-                e = -np.log(_uniform_pos(key, n)) / _ZIG_R
-                w = -np.log(_uniform_pos(key, n + _ONE))
-                n += _TWO
-                if 2.0 * w > e * e:
-                    x = _ZIG_R + e
-                    return (-x if negative else x), n
-        y = _ZIG_F[k] + _uniform(key, n) * (_ZIG_F[k + 1] - _ZIG_F[k])
-        n += _ONE
-        if y < np.exp(-0.5 * x * x):
-            return (-x if negative else x), n
+        ok, z, n = _outside_inner(key, k, x, negative, n)
+        if ok:
+            return z, n
         u = _mix(key, n)
         n += _ONE
 
@@ -284,33 +298,66 @@ def _normal(key, n):
 
 
 @njit(cache=True)
+def _normal_half(key, slot, high, n):
+    """A standard normal number whose first ziggurat try is the low (``high`` = 0) or high 32
+    bits of draw ``slot`` of stream ``key``: strip (bits 0-7 of the half), sign (bit 8),
+    abscissa (bits 9-31, 23 bits); a rejected first try goes on with :func:`_normal` from
+    draw n (full 64-bit tries). Returns the number and the next unused draw of the second
+    run. The numbers of :func:`fill_normals`."""
+    u = _mix(key, slot)
+    w = (u >> _S32N) if high else (u & _MASK32N)
+    k = np.int64(w & _MASK8)
+    negative = ((w >> _S8) & _ONE) != 0
+    x = np.float64(np.int64(w >> _S9)) * _U23 * _ZIG_X[k]
+    if x < _ZIG_X[k + 1]:
+        return (-x if negative else x), n
+    ok, z, n = _outside_inner(key, k, x, negative, n)
+    if ok:
+        return z, n
+    return _normal(key, n)
+
+
+@njit(inline="always")
+def _first_try32(w):
+    """The first ziggurat try of a 32-bit half w (:func:`_normal_half`) without a branch: the
+    number, or it plus 1e300 when the try falls outside the strip's inner rectangle."""
+    k = w & 255
+    c = np.float64(w >> 9) * _U23
+    sign = 1.0 - 2.0 * np.float64((w >> 8) & 1)
+    return sign * c * _ZIG_X[k] + (c >= _ZIG_RATIO[k]) * 1e300
+
+
+@njit(cache=True)
 def _first_tries(key, slot, out):
     """The first pass of :func:`fill_normals` (its own function: in one function with the
     second pass, numba's loop was not vectorized and ran 5 times slower)."""
-    s = slot
-    for j in range(out.shape[0]):
-        u = _mix(key, s)
-        s += _ONE
-        k = np.int64(u & _MASK8)
-        c = np.float64(np.int64(u >> _S11N)) * _U53
-        sign = 1.0 - 2.0 * np.float64(np.int64((u >> _S8) & _ONE))
-        out[j] = sign * c * _ZIG_X[k] + (c >= _ZIG_RATIO[k]) * 1e300
+    m = out.shape[0]
+    half = (m + 1) // 2
+    for j in range(m // 2):
+        u = _mix(key, slot + np.uint64(j))
+        out[j] = _first_try32(np.int64(u & _MASK32N))
+        out[half + j] = _first_try32(np.int64(u >> _S32N))
+    if m % 2 == 1:  # the last low half, whose high half is not used
+        out[half - 1] = _first_try32(np.int64(_mix(key, slot + np.uint64(half - 1)) & _MASK32N))
 
 
 @njit(cache=True)
 def fill_normals(key, slot, n, out):
-    """Fill ``out`` with standard normal numbers, number j from slot ``slot + j`` of stream
-    ``key`` (:func:`_normal_slot`, the same numbers), the rare second tries from draw n on;
-    returns the next unused draw of those.
+    """Fill ``out`` (m numbers) with standard normal numbers: with h = ceil(m/2), number j < h
+    is the one of the low 32 bits of draw ``slot + j``, number h + j that of its high 32 bits
+    (:func:`_normal_half`, the same numbers), the rare second tries from draw n on; returns
+    the next unused draw of those (the slots are ``slot .. slot + h - 1``).
 
-    Two passes: the first evaluates every slot's first try without a branch (a rejected one
+    Two passes: the first evaluates every number's first try without a branch (a rejected one
     is marked by adding 1e300; the numbers are below 4 in size), so the compiler vectorizes
-    it; the second redoes the ~1 % marked slots with :func:`_normal_slot`. About 3 ns per
-    number against 8-10 ns one by one on the development VM."""
+    it; the second redoes the ~1.5 % marked ones with :func:`_normal_half`. About 3 ns per
+    number on the development VM (4 with a 64-bit draw per number, 8-10 one by one)."""
     _first_tries(key, slot, out)
+    half = (out.shape[0] + 1) // 2
     for j in range(out.shape[0]):
         if out[j] > 1e299:
-            out[j], n = _normal_slot(key, slot + np.uint64(j), n)
+            high = j >= half
+            out[j], n = _normal_half(key, slot + np.uint64(j - half if high else j), high, n)
     return n
 
 
@@ -320,6 +367,7 @@ def fill_normals(key, slot, n, out):
 uniform = _uniform
 prefetch = _prefetch
 normal_slot = _normal_slot
+normal_half = _normal_half
 
 
 @njit(cache=True, inline="always")

@@ -47,21 +47,23 @@ particle; the bound needs to hold only at the times it is used). Candidates: exp
 waiting times of total rate R = sum_c k_c P_c (v^max_i + v^max_j) (P_c pairs of the class in
 the cell), the class with probability proportional to its term, a and b uniform in their
 species (b != a), acceptance |g|/(v^max_i + v^max_j); the collision runs until the cell's
-clock passes dt (the pending candidate is discarded: memoryless, hence exact). An accepted
-pair gets the impact direction of ``_impulse`` and the velocities of rule (2.3)
+clock passes dt (the pending candidate is discarded: memoryless, hence exact). R changes only
+when a bound is raised, so the clock needs a logarithm only then (:func:`collide_cells`). An
+accepted pair gets the impact direction of ``_impulse`` and the velocities of rule (2.3)
 (``collision_factors``); the kinetic energy lost, (1 - alpha^2) m_i m_j/(2(m_i + m_j))
 (sigma.g)^2 per collision, is accumulated per class.
 
-Bulk stochastic thermostat (:func:`thermostat_kicks`, optional)
-----------------------------------------------------------------
+Bulk stochastic thermostat (optional, in :func:`collide_cells`)
+---------------------------------------------------------------
 White-noise forcing: every velocity component of a particle of species i receives the
 increment of a Wiener process, dv = sqrt(2 D_i) dW, i.e. the Fokker-Planck term
 D_i nabla_v^2 f_i added to the Boltzmann equation; over a time tau the kick is Gaussian with
 variance 2 D_i tau per component (exact) and gives on average m_i d D_i tau of kinetic energy
 (accumulated per species). It acts on velocities only, like the collisions, and sits at the
 symmetric point of the velocity part of the step: collide dt/2, kick dt, collide dt/2, inside
-the stream halves (:meth:`granmix.dsmc.slab._Stepper.collide`). :mod:`granmix.dsmc.slab`
-chooses D_i.
+the stream halves, one cell after the other (:func:`collide_cells`; velocities in different
+cells do not interact within a step, so this is the same splitting as three passes over all
+cells). :mod:`granmix.dsmc.slab` chooses D_i.
 
 Random numbers
 --------------
@@ -76,17 +78,22 @@ wall stream (each draw is used once, so walls and kicks sharing it stay independ
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+from numba import config, njit
 
 from ._kernels import (
     _ONE,
     _impulse,
+    _mix,
     _normal,
     _uniform,
     _uniform_pos,
     class_factors,
     fill_normals,
 )
+
+# the two 32-bit halves of a draw (plain integers without the JIT, as in _kernels)
+_S32, _MASK32 = ((32, 0xFFFFFFFF) if config.DISABLE_JIT
+                 else (np.uint64(32), np.uint64(0xFFFFFFFF)))
 
 #: columns of the per-bin, per-species sample sums of :func:`sample_bins`
 COUNT, VZ, VZ2, V2, V2VZ = 0, 1, 2, 3, 4
@@ -151,82 +158,106 @@ def stream(Z, V, d, off, masses, dt, height, gravity, diffuse, wall_temperatures
     ENERGY]`` adds the kinetic energy (1/2) m (v_out^2 - v_in^2) the wall gave (in place).
 
     ``sums`` of shape (nbins, 2, NSUM) (not empty): every particle is also sampled at half
-    time (:func:`sample_bins`, bins of width ``dzb``), in the same pass: it flies dt/2, is
-    sampled and flies dt/2 (the same operations as stream dt/2, sample_bins, stream dt/2,
-    one particle at a time). An empty ``sums``: no sample.
+    time (:func:`sample_bins`, bins of width ``dzb``): the same operations as stream dt/2,
+    sample_bins, stream dt/2. An empty ``sums``: no sample. Two species (``off`` has three
+    entries).
     """
     key = rng_state[2]
     n = rng_state[5]
     nbins = sums.shape[0]
     legs = 2 if nbins > 0 else 1
-    for i in range(off.shape[0] - 1):
-        m = masses[i]
-        for a in range(off[i], off[i + 1]):
-            for leg in range(legs):
-                z = Z[a]
-                vz = V[a, 0]
-                left = dt / legs
-                while True:
-                    tb = _bottom_crossing(z, vz, gravity)
-                    tt = _top_crossing(z, vz, gravity, height)
-                    th = min(tb, tt)
-                    if th >= left:
-                        z += (vz - 0.5 * gravity * left) * left
-                        vz -= gravity * left
-                        z = min(max(z, 0.0), height)
-                        break
-                    th = max(th, 0.0)
-                    vz -= gravity * th
-                    left -= th
-                    w = BOTTOM if tb <= tt else TOP
-                    z = 0.0 if w == BOTTOM else height
-                    e_in = vz * vz
+    h = dt / legs
+    npart = Z.shape[0]
+    flagged = np.empty(npart, dtype=np.int64)
+    for leg in range(legs):
+        # first every flight that meets no wall (the parabola is concave in t and, below its
+        # apex or with v_z <= 0, stays under H), without a branch; the others are listed
+        nf = 0
+        for a in range(npart):
+            z = Z[a]
+            vz = V[a, 0]
+            zn = z + (vz - 0.5 * gravity * h) * h
+            free = ((zn > 0.0) & (zn < height)
+                    & ((vz <= 0.0) | (gravity == 0.0) | (vz * vz < 2.0 * gravity * (height - z))))
+            Z[a] = zn if free else z
+            V[a, 0] = vz - gravity * h if free else vz
+            flagged[nf] = a
+            nf += 0 if free else 1
+        # then the listed flights, wall by wall
+        for q in range(nf):
+            a = flagged[q]
+            i = 0 if a < off[1] else 1
+            m = masses[i]
+            z = Z[a]
+            vz = V[a, 0]
+            left = h
+            while True:
+                tb = _bottom_crossing(z, vz, gravity)
+                tt = _top_crossing(z, vz, gravity, height)
+                th = min(tb, tt)
+                if th >= left:
+                    z += (vz - 0.5 * gravity * left) * left
+                    vz -= gravity * left
+                    z = min(max(z, 0.0), height)
+                    break
+                th = max(th, 0.0)
+                vz -= gravity * th
+                left -= th
+                w = BOTTOM if tb <= tt else TOP
+                z = 0.0 if w == BOTTOM else height
+                e_in = vz * vz
+                for k in range(1, d):
+                    e_in += V[a, k] * V[a, k]
+                if diffuse != 0:
+                    s = np.sqrt(wall_temperatures[w] / m)
+                    un = np.sqrt(-2.0 * np.log(_uniform_pos(key, n)))
+                    n += _ONE
+                    vz = s * un if w == BOTTOM else -s * un
+                    e_out = vz * vz
                     for k in range(1, d):
-                        e_in += V[a, k] * V[a, k]
-                    if diffuse != 0:
-                        s = np.sqrt(wall_temperatures[w] / m)
-                        un = np.sqrt(-2.0 * np.log(_uniform_pos(key, n)))
-                        n += _ONE
-                        vz = s * un if w == BOTTOM else -s * un
-                        e_out = vz * vz
-                        for k in range(1, d):
-                            z_k, n = _normal(key, n)
-                            V[a, k] = s * z_k
-                            e_out += V[a, k] * V[a, k]
-                    else:
-                        vz = -vz
-                        e_out = e_in
-                    wall_sums[w, i, HITS] += 1.0
-                    wall_sums[w, i, ENERGY] += 0.5 * m * (e_out - e_in)
-                Z[a] = z
-                V[a, 0] = vz
-                if leg + 1 < legs:
-                    _sample_one(Z, V, a, d, i, dzb, nbins, sums)
+                        z_k, n = _normal(key, n)
+                        V[a, k] = s * z_k
+                        e_out += V[a, k] * V[a, k]
+                else:
+                    vz = -vz
+                    e_out = e_in
+                wall_sums[w, i, HITS] += 1.0
+                wall_sums[w, i, ENERGY] += 0.5 * m * (e_out - e_in)
+            Z[a] = z
+            V[a, 0] = vz
+        if leg + 1 < legs:
+            sample_bins(Z, V, d, off, dzb, nbins, sums)
     rng_state[5] = n
 
 
 @njit(cache=True)
-def sort_into_cells(Z, off, dz, ncell, start, order):
-    """Counting sort of the particles by (cell, species), cell = floor(z/dz) (the last cell
-    takes z = H). Group (c, i) is ``order[start[2c + i]:start[2c + i + 1]]``; ``start`` has
-    2 ncell + 1 entries (in place)."""
-    nsp = off.shape[0] - 1
-    ngroup = ncell * nsp
-    for q in range(ngroup + 1):
-        start[q] = 0
-    for i in range(nsp):
+def sort_into_cells(Z, V, off, dz, ncell, start, Z_out, V_out, cell):
+    """Counting sort of the particles by cell within each species, cell = floor(z/dz) (the
+    last cell takes z = H): the particles of species i are written to ``Z_out``/``V_out`` in
+    the order of their cells (stable: the order within a cell is kept), so that those in cell
+    c are ``start[i, c] <= a < start[i, c + 1]``, a range inside ``off[i]:off[i + 1]``.
+    ``start`` has shape (2, ncell + 1); ``cell`` (N integers) is scratch space (in place).
+
+    Particles move little in a step, so the sorted order changes little and the writes are
+    nearly sequential; the collision kernel then reads each cell's particles from one
+    contiguous block of memory."""
+    for i in range(off.shape[0] - 1):
+        for c in range(ncell + 1):
+            start[i, c] = 0
         for a in range(off[i], off[i + 1]):
             c = min(int(Z[a] / dz), ncell - 1)
-            start[c * nsp + i + 1] += 1
-    for q in range(ngroup):
-        start[q + 1] += start[q]
-    fill = start[:ngroup].copy()
-    for i in range(nsp):
+            cell[a] = c
+            start[i, c + 1] += 1
+        start[i, 0] = off[i]
+        for c in range(ncell):
+            start[i, c + 1] += start[i, c]
+        fill = start[i, :ncell].copy()
         for a in range(off[i], off[i + 1]):
-            c = min(int(Z[a] / dz), ncell - 1)
-            q = c * nsp + i
-            order[fill[q]] = a
-            fill[q] += 1
+            q = fill[cell[a]]
+            fill[cell[a]] = q + 1
+            Z_out[q] = Z[a]
+            for m in range(V.shape[1]):
+                V_out[q, m] = V[a, m]
 
 
 @njit(cache=True, inline="always")
@@ -244,15 +275,35 @@ def _class_weights(cls_i, cls_j, cls_k, cnt, vm, W):
 
 
 @njit(cache=True, error_model="numpy")
-def collide_cells(V, d, masses, start, order, cls_i, cls_j, cls_k, cls_alpha, dt, rng_state,
-                  counts, loss):
-    r"""Run the collision process of every cell for a time ``dt`` (module docstring).
+def collide_cells(V, d, masses, start, cls_i, cls_j, cls_k, cls_alpha, dt, rng_state, counts,
+                  loss, kick_variance, normals, heat):
+    r"""The velocity part of a time step in every cell (module docstring): the collision
+    process for a time ``dt``, or, with the thermostat (``normals`` not empty), collisions for
+    dt/2, the thermostat's kicks of dt, collisions for dt/2, one cell at a time (the cell's
+    particles stay in cache).
 
-    ``start``/``order`` from :func:`sort_into_cells` (two species); ``cls_k[c]`` is the pair
+    ``start`` from :func:`sort_into_cells` (two species, particles sorted by cell within
+    each species); ``cls_k[c]`` is the pair
     rate constant k_c = beta_d sigma_ij^{d-1} / (particles' cell volume) of class c =
     (cls_i[c], cls_j[c]) (the same in every cell: cells of equal width), ``cls_alpha`` its
     alpha_ij. ``counts += (collisions, candidates)``, ``loss[c]`` += kinetic energy lost in
-    collisions of class c; ``rng_state`` entries 0, 1, 3, 4 advance (in place).
+    collisions of class c.
+
+    Kicks: every velocity component of a particle of species i gets a Gaussian increment of
+    variance ``kick_variance[i]`` = 2 D_i dt; the normal numbers are the ziggurat's
+    (:func:`granmix.dsmc._kernels.fill_normals`) of stream ``key_wall``, one number per
+    velocity component, number a d + k for component k of particle a (``normals``: scratch
+    space of at least N d doubles); ``heat[i]`` += the kinetic
+    energy the kicks gave to species i. ``rng_state`` entries 0, 1, 3, 4 (and 5 with kicks)
+    advance (in place).
+
+    Candidate times: the waiting times Exp(1)/R of a cell are drawn as -log(u)/R, their sum
+    since the last change of R as -log(prod u)/R: the clock passes the end of the phase when
+    the running product falls below exp(-(t_end - t) R) (capped at e^-700, then the time is
+    checked with the logarithm), so a logarithm is needed only when R changes (a speed bound
+    raised). The uniform that picks the class also gives the acceptance uniform (its residual
+    within the class's share of R); one 64-bit draw gives both particle indices (32 bits
+    each, ``(u32 * count) >> 32``).
     """
     ncls = cls_i.shape[0]
     FA, FB, HEAT = class_factors(masses, cls_i, cls_j, cls_alpha)
@@ -260,86 +311,122 @@ def collide_cells(V, d, masses, start, order, cls_i, cls_j, cls_k, cls_alpha, dt
     key2 = rng_state[1]
     n1 = rng_state[3]
     n2 = rng_state[4]
+    kicking = normals.shape[0] > 0
+    if kicking:
+        nk = V.shape[0] * d
+        rng_state[5] = fill_normals(rng_state[2], rng_state[5],
+                                    rng_state[5] + np.uint64((nk + 1) // 2), normals[:nk])
+    sk = np.sqrt(kick_variance)
+    phases = 2 if kicking else 1
+    tend = dt / phases
     g = np.empty(3)
     J = np.empty(3)
     vm = np.zeros(2)
     cnt = np.zeros(2, dtype=np.int64)
     beg = np.zeros(2, dtype=np.int64)
     W = np.zeros(ncls)
-    ncell = (start.shape[0] - 1) // 2
+    ncell = start.shape[1] - 1
     ncoll = 0
     ncand = 0
     for cell in range(ncell):
         for i in range(2):
-            beg[i] = start[2 * cell + i]
-            cnt[i] = start[2 * cell + i + 1] - beg[i]
+            beg[i] = start[i, cell]
+            cnt[i] = start[i, cell + 1] - beg[i]
             top = 0.0
-            for q in range(beg[i], beg[i] + cnt[i]):
-                a = order[q]
+            for a in range(beg[i], beg[i] + cnt[i]):
                 w2 = 0.0
                 for m in range(d):
                     w2 += V[a, m] * V[a, m]
                 top = max(top, w2)
             vm[i] = np.sqrt(top) * (1.0 + 1e-12)
-        R = _class_weights(cls_i, cls_j, cls_k, cnt, vm, W)
-        if R <= 0.0:
-            continue
-        t = 0.0
-        while True:
-            t -= np.log(_uniform_pos(key1, n1)) / R
-            n1 += _ONE
-            if t > dt:
-                break
-            ncand += 1
-            x = _uniform(key1, n1) * R
-            n1 += _ONE
-            c = 0
-            acc = W[0]
-            while x >= acc and c < ncls - 1:
-                c += 1
-                acc += W[c]
-            i = cls_i[c]
-            j = cls_j[c]
-            pa = int(_uniform(key1, n1) * cnt[i])
-            n1 += _ONE
-            if i == j:
-                pb = int(_uniform(key1, n1) * (cnt[i] - 1))
-                pb += pb >= pa
-            else:
-                pb = int(_uniform(key1, n1) * cnt[j])
-            n1 += _ONE
-            a = order[beg[i] + pa]
-            b = order[beg[j] + pb]
-            g2 = 0.0
-            for m in range(d):
-                g[m] = V[a, m] - V[b, m]
-                g2 += g[m] * g[m]
-            ub = _uniform(key1, n1) * (vm[i] + vm[j])
-            n1 += _ONE
-            if ub * ub >= g2:
+        for phase in range(phases):
+            if phase == 1:  # the kicks of the cell's particles, and their speed bounds anew
+                for i in range(2):
+                    s = sk[i]
+                    e = 0.0
+                    top = 0.0
+                    for a in range(beg[i], beg[i] + cnt[i]):
+                        w2 = 0.0
+                        for m in range(d):
+                            dv = s * normals[a * d + m]
+                            e += dv * (2.0 * V[a, m] + dv)
+                            V[a, m] += dv
+                            w2 += V[a, m] * V[a, m]
+                        top = max(top, w2)
+                    heat[i] += 0.5 * masses[i] * e
+                    vm[i] = np.sqrt(top) * (1.0 + 1e-12)
+            R = _class_weights(cls_i, cls_j, cls_k, cnt, vm, W)
+            if R <= 0.0:
                 continue
-            # accepted: rule (2.3) with the impact direction of the homogeneous kernel
-            n2 = _impulse(d, g, np.sqrt(g2), key2, n2, J)
-            wa = 0.0
-            wb = 0.0
-            a2 = 0.0
-            for m in range(d):
-                V[a, m] -= FA[c] * J[m]
-                V[b, m] += FB[c] * J[m]
-                wa += V[a, m] * V[a, m]
-                wb += V[b, m] * V[b, m]
-                a2 += J[m] * J[m]
-            loss[c] += 0.5 * HEAT[c] * a2
-            ncoll += 1
-            raised = False
-            if wa > vm[i] * vm[i]:
-                vm[i] = np.sqrt(wa) * (1.0 + 1e-12)
-                raised = True
-            if wb > vm[j] * vm[j]:
-                vm[j] = np.sqrt(wb) * (1.0 + 1e-12)
-                raised = True
-            if raised:
-                R = _class_weights(cls_i, cls_j, cls_k, cnt, vm, W)
+            t = 0.0
+            prod = 1.0
+            thr = np.exp(-min(tend * R, 700.0))
+            while True:
+                prod *= _uniform_pos(key1, n1)
+                n1 += _ONE
+                if prod < thr:
+                    tc = t - np.log(prod) / R
+                    if tc > tend:
+                        break
+                    t = tc
+                    prod = 1.0
+                    thr = np.exp(-min((tend - t) * R, 700.0))
+                ncand += 1
+                x = _uniform(key1, n1) * R
+                n1 += _ONE
+                c = 0
+                low = 0.0
+                acc = W[0]
+                while x >= acc and c < ncls - 1:
+                    c += 1
+                    low = acc
+                    acc += W[c]
+                if W[c] <= 0.0:
+                    continue  # rounding at the top of the last class
+                i = cls_i[c]
+                j = cls_j[c]
+                r = _mix(key1, n1)
+                n1 += _ONE
+                pa = np.int64(((r >> _S32) * np.uint64(cnt[i])) >> _S32)
+                if i == j:
+                    pb = np.int64(((r & _MASK32) * np.uint64(cnt[i] - 1)) >> _S32)
+                    pb += pb >= pa
+                else:
+                    pb = np.int64(((r & _MASK32) * np.uint64(cnt[j])) >> _S32)
+                a = beg[i] + pa
+                b = beg[j] + pb
+                g2 = 0.0
+                for m in range(d):
+                    g[m] = V[a, m] - V[b, m]
+                    g2 += g[m] * g[m]
+                ub = min((x - low) / W[c], 1.0) * (vm[i] + vm[j])
+                if ub * ub >= g2:
+                    continue
+                # accepted: rule (2.3) with the impact direction of the homogeneous kernel
+                n2 = _impulse(d, g, np.sqrt(g2), key2, n2, J)
+                wa = 0.0
+                wb = 0.0
+                a2 = 0.0
+                for m in range(d):
+                    V[a, m] -= FA[c] * J[m]
+                    V[b, m] += FB[c] * J[m]
+                    wa += V[a, m] * V[a, m]
+                    wb += V[b, m] * V[b, m]
+                    a2 += J[m] * J[m]
+                loss[c] += 0.5 * HEAT[c] * a2
+                ncoll += 1
+                raised = False
+                if wa > vm[i] * vm[i]:
+                    vm[i] = np.sqrt(wa) * (1.0 + 1e-12)
+                    raised = True
+                if wb > vm[j] * vm[j]:
+                    vm[j] = np.sqrt(wb) * (1.0 + 1e-12)
+                    raised = True
+                if raised:  # R changes: the clock is read at this candidate
+                    t -= np.log(prod) / R
+                    prod = 1.0
+                    R = _class_weights(cls_i, cls_j, cls_k, cnt, vm, W)
+                    thr = np.exp(-min((tend - t) * R, 700.0))
     rng_state[3] = n1
     rng_state[4] = n2
     counts[0] += ncoll
@@ -354,36 +441,3 @@ def sample_bins(Z, V, d, off, dzb, nbins, sums):
     for i in range(off.shape[0] - 1):
         for a in range(off[i], off[i + 1]):
             _sample_one(Z, V, a, d, i, dzb, nbins, sums)
-
-
-@njit(cache=True)
-def thermostat_kicks(V, d, off, masses, kick_variance, rng_state, energy, normals):
-    """White-noise thermostat over a time tau (module docstring): every velocity component of
-    species i gets a Gaussian increment of variance ``kick_variance[i]`` = 2 D_i tau (the
-    ziggurat of :func:`granmix.dsmc._kernels.fill_normals` on the wall stream, one slot per
-    component of the particles kicked, the rare second tries after the last slot; ``normals``
-    is scratch space of at least N d doubles; ``rng_state`` entry 5 advances); ``energy[i]``
-    += the kinetic energy given to species i (in place)."""
-    key = rng_state[2]
-    slot = rng_state[5]
-    kicked = 0
-    for i in range(off.shape[0] - 1):
-        if kick_variance[i] > 0.0:
-            kicked += (off[i + 1] - off[i]) * d
-    if kicked == 0:
-        return
-    z = normals[:kicked]
-    rng_state[5] = fill_normals(key, slot, slot + np.uint64(kicked), z)
-    j = 0
-    for i in range(off.shape[0] - 1):
-        if kick_variance[i] <= 0.0:
-            continue
-        s = np.sqrt(kick_variance[i])
-        e = 0.0
-        for a in range(off[i], off[i + 1]):
-            for k in range(d):
-                dv = s * z[j]
-                j += 1
-                e += dv * (2.0 * V[a, k] + dv)
-                V[a, k] += dv
-        energy[i] += 0.5 * masses[i] * e

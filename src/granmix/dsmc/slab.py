@@ -23,15 +23,16 @@ class (i, j) in a cell of width dz is k_ij = (sigma_ij/sigma_12)^{d-1} H/(sqrt(2
 
 Bulk thermostat (optional, docs/segregation_dsmc.md)
 ----------------------------------------------------
-``thermostat_temperature = T_th`` adds white-noise kicks (:func:`_slab_kernels.thermostat_kicks`)
-with a strength D_i per species chosen so that, in the homogeneous state at the mean density
-n_0 and temperature T_th, each species' kicks give exactly the energy its collisions lose:
-m_i d D_i = (d/2) zeta_i T_i, i.e. D_i = zeta^(0) gamma_i T_th/(2 m_i), with zeta^(0) =
-zeta* nu_0 and gamma_i = T_i/T of the homogeneous cooling state (eqs. b12-b14 with a
-Maxwellian reference, :func:`granmix.theory.hcs.homogeneous_cooling_state`) and nu_0 of
-eq. (3.24) at n_0, T_th. A homogeneous gas so driven is stationary at T = T_th with the HCS
-temperature ratio (to the accuracy of the Maxwellian cooling rate). The paper's theory has no
-thermostat: its transport coefficients are those of the freely cooling gas.
+``thermostat_temperature = T_th`` adds white-noise kicks (in
+:func:`_slab_kernels.collide_cells`) with a strength D_i per species chosen so that, in the
+homogeneous state at the mean density n_0 and temperature T_th, each species' kicks give
+exactly the energy its collisions lose: m_i d D_i = (d/2) zeta_i T_i, i.e. D_i = zeta^(0)
+gamma_i T_th/(2 m_i), with zeta^(0) = zeta* nu_0 and gamma_i = T_i/T of the homogeneous
+cooling state (eqs. b12-b14 with a Maxwellian reference,
+:func:`granmix.theory.hcs.homogeneous_cooling_state`) and nu_0 of eq. (3.24) at n_0, T_th. A
+homogeneous gas so driven is stationary at T = T_th with the HCS temperature ratio (to the
+accuracy of the Maxwellian cooling rate). The paper's theory has no thermostat: its
+transport coefficients are those of the freely cooling gas.
 
 Stages and checkpoints
 ----------------------
@@ -69,8 +70,11 @@ __all__ = ["SlabConfig", "SlabResult", "run_slab", "WALLS", "SLAB_KERNEL_VERSION
 #: recorded with every slab result and part of the checkpoint fingerprint (bump when the
 #: simulated process or its random numbers change). 2: normal numbers by the ziggurat, the
 #: thermostat's kick of dt between two collision half-steps (was dt/2 on each side of the
-#: collisions), samples taken inside the merged stream
-SLAB_KERNEL_VERSION = 2
+#: collisions), samples taken inside the merged stream. 3: the kicks inside the collision
+#: kernel, cell by cell; one logarithm per change of the rate instead of one per candidate;
+#: the class uniform doubles as the acceptance uniform; both particle indices from one draw;
+#: a flight that meets no wall skips the crossing times
+SLAB_KERNEL_VERSION = 3
 WALLS = ("diffuse", "specular")
 
 
@@ -81,9 +85,9 @@ def mean_free_path_factor(dimension: int) -> float:
 
 
 def slab_bytes_per_particle(dimension: int) -> float:
-    """Estimated memory per simulated particle: height, velocity, sort index, the
-    thermostat's normal numbers and a margin."""
-    return 1.5 * (8 + 16 * int(dimension) + 8)
+    """Estimated memory per simulated particle: height and velocity twice (the sort writes a
+    second copy), its cell index, the thermostat's normal numbers and a margin."""
+    return 1.5 * (2 * (8 + 8 * int(dimension)) + 8 + 8 * int(dimension))
 
 
 @dataclass(frozen=True)
@@ -403,8 +407,12 @@ class _Stepper:
         self.d = config.dimension
         self.masses = config.masses
         self.cls = _classes(config)
-        self.start = np.zeros(2 * config.cells + 1, dtype=np.int64)
-        self.order = np.zeros(state.Z.shape[0], dtype=np.int64)
+        self.start = np.zeros((2, config.cells + 1), dtype=np.int64)
+        # the sort's other copy of the particles (swapped with the state's at every sort)
+        # and its cell indices
+        self._Z = np.empty_like(state.Z)
+        self._V = np.empty_like(state.V)
+        self._cell = np.empty(state.Z.shape[0], dtype=np.int64)
         self.walls_t = np.array(config.wall_temperatures, dtype=float)
         self.diffuse = 1 if config.walls == "diffuse" else 0
         self.kick_variance = 2.0 * config.thermostat_diffusivities() * config.dt  # 2 D_i dt
@@ -422,25 +430,24 @@ class _Stepper:
 
     def collide(self, loss: np.ndarray, heat: np.ndarray | None = None) -> None:
         """The velocity part of the step: collisions for dt, or with the thermostat
-        collisions for dt/2, its kicks for dt, collisions for dt/2 (``heat[i]`` += thermostat
-        energy given to species i). The collision process is memoryless, so two runs of
-        dt/2 are one of dt; the split puts the kicks at the symmetric point of the step."""
+        collisions for dt/2, its kicks for dt, collisions for dt/2, cell by cell
+        (:func:`_slab_kernels.collide_cells`; ``heat[i]`` += thermostat energy given to
+        species i). The collision process is memoryless, so two runs of dt/2 are one of dt;
+        the split puts the kicks at the symmetric point of the step."""
         heat = np.zeros(2) if heat is None else heat
-        SK.sort_into_cells(self.s.Z, self.s.off, self.c.dz, self.c.cells, self.start,
-                           self.order)
+        self.sort()
         cls_i, cls_j, cls_k, cls_alpha = self.cls
-        if not self.thermostat:
-            SK.collide_cells(self.s.V, self.d, self.masses, self.start, self.order, cls_i,
-                             cls_j, cls_k, cls_alpha, self.c.dt, self.s.rng_state,
-                             self.s.counts, loss)
-            return
-        half = 0.5 * self.c.dt
-        SK.collide_cells(self.s.V, self.d, self.masses, self.start, self.order, cls_i, cls_j,
-                         cls_k, cls_alpha, half, self.s.rng_state, self.s.counts, loss)
-        SK.thermostat_kicks(self.s.V, self.d, self.s.off, self.masses, self.kick_variance,
-                            self.s.rng_state, heat, self.normals)
-        SK.collide_cells(self.s.V, self.d, self.masses, self.start, self.order, cls_i, cls_j,
-                         cls_k, cls_alpha, half, self.s.rng_state, self.s.counts, loss)
+        SK.collide_cells(self.s.V, self.d, self.masses, self.start, cls_i, cls_j, cls_k,
+                         cls_alpha, self.c.dt, self.s.rng_state, self.s.counts, loss,
+                         self.kick_variance, self.normals, heat)
+
+    def sort(self) -> None:
+        """Sort the particles by cell within each species (:func:`_slab_kernels.sort_into_cells`;
+        the state's arrays are swapped with the stepper's second copy)."""
+        SK.sort_into_cells(self.s.Z, self.s.V, self.s.off, self.c.dz, self.c.cells,
+                           self.start, self._Z, self._V, self._cell)
+        self.s.Z, self._Z = self._Z, self.s.Z
+        self.s.V, self._V = self._V, self.s.V
 
     def run(self, steps: int, sample_every: int | None, sums: np.ndarray,
             wall_sums: np.ndarray, loss: np.ndarray, heat: np.ndarray | None = None) -> int:
