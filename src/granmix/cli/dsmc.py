@@ -30,7 +30,7 @@ import click
 from ..dsmc.parallel import default_workers
 from ..dsmc.policy import PILOT_PARTICLES
 from ..dsmc.run import TIME_MODES
-from ..dsmc.slab import WALLS
+from ..dsmc.slab import CELL_FRACTION, TIME_STEP_FRACTION, WALLS
 from ..dsmc.study import (
     COMMANDS,
     command_mixture,
@@ -312,10 +312,11 @@ def _slab_options(f):
         click.option("--particles", type=int, default=20_000, show_default=True,
                      help="Simulated particles (both species)."),
         click.option("--time-step", type=float, default=None,
-                     help="Delta t [default: 0.2 of the shortest local mean free time]."),
+                     help=f"Delta t [default: {TIME_STEP_FRACTION:g} of the shortest local "
+                          "mean free time]."),
         click.option("--cell-width", type=float, default=None,
-                     help="Delta z in mean free paths [default: 0.25 of the shortest local "
-                          "one]."),
+                     help=f"Delta z in mean free paths [default: {CELL_FRACTION:g} of the "
+                          "shortest local one]."),
         click.option("--bins", type=int, default=None,
                      help="Sampling bins across H [default: 2 per mean free path]."),
         click.option("--transient", type=float, default=None,

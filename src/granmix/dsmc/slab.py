@@ -319,8 +319,10 @@ class SlabConfig:
         return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
-#: default Delta t as a fraction of the shortest local mean free time
-TIME_STEP_FRACTION = 0.2
+#: default Delta t as a fraction of the shortest local mean free time (was 0.2 up to slab
+#: kernel version 2; the Delta t study of Lambda in docs/segregation_dsmc.md, "Convergence in
+#: Delta t and Delta z", finds no bias at 0.5 and 0.8 within 1-2 %)
+TIME_STEP_FRACTION = 0.5
 #: default Delta z as a fraction of the shortest local mean free path
 CELL_FRACTION = 0.25
 
