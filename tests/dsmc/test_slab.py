@@ -161,6 +161,48 @@ def test_the_correlation_factor_makes_correlated_block_errors_honest():
     assert correlation_factor(np.arange(20.0))["clipped"]  # a pure drift: not correctable
 
 
+def test_the_correlation_floor_keeps_unlucky_runs_honest():
+    """Block means of an OU mode with blocks of 2 correlation times (the slab's default,
+    lag-1 correlation 0.33 by the formula, checked against the simulated series): with the
+    measured correlation alone the runs whose estimate came out low are overconfident (their
+    chi^2/dof well above 1); with the floor of the slowest mode they are not, and the floor
+    never narrows an error bar. The slab's floor is the formula at its block length over
+    its diffusion time."""
+    from granmix import Mixture
+    from granmix.dsmc.segregation import (
+        correlation_factor,
+        correlation_floor,
+        ou_block_correlation,
+    )
+    from granmix.dsmc.slab import SlabConfig, diffusion_time_estimate
+
+    rng = np.random.default_rng(11)
+    b = _ou_block_means(rng, 1500, 20, 2.0)
+    r = ou_block_correlation(2.0)
+    assert r == pytest.approx(0.3293, abs=1e-4)
+    assert ou_block_correlation(1e-9) == pytest.approx(1.0) and ou_block_correlation(50) < 0.02
+    naive = b.std(1, ddof=1) / np.sqrt(20)
+    plain = [correlation_factor(v) for v in b]
+    floored = [correlation_factor(v, r) for v in b]
+    z_plain = b.mean(1) / naive / np.array([f["factor"] for f in plain])
+    z_floor = b.mean(1) / naive / np.array([f["factor"] for f in floored])
+    r_c = np.array([f["lag1_correlation_corrected"] for f in plain])
+    assert np.mean(r_c) == pytest.approx(r, abs=0.05)  # the formula is the series' correlation
+    low = r_c < 0.05
+    assert low.sum() > 50
+    assert np.mean(z_plain[low] ** 2) > 1.4
+    # 183 of 1500 series are low: 2.32 -> 1.18; all: 1.13 -> 0.87 (a little conservative)
+    assert np.mean(z_floor[low] ** 2) < 0.65 * np.mean(z_plain[low] ** 2)
+    assert 0.75 < np.mean(z_floor ** 2) < 1.2
+    assert all(f["factor"] >= g["factor"] for f, g in zip(floored, plain))
+    assert correlation_factor(b[0], 0.95)["clipped"]  # blocks far shorter than the mode
+    mix = Mixture.create(3, 0.5, 2.0, 1.0, alpha=0.9)
+    cfg = SlabConfig(mix, (3.0, 1.0), height=20.0, particles=4000, thermostat_temperature=2.0)
+    assert correlation_floor(cfg) == pytest.approx(
+        ou_block_correlation(cfg.block_steps * cfg.dt / diffusion_time_estimate(cfg)))
+    assert correlation_floor(cfg) == pytest.approx(0.33, abs=0.01)
+
+
 def test_the_thermostat_keeps_a_granular_gas_at_its_temperature():
     """Specular walls, alpha = 0.8, m_1/m_2 = 2, white-noise thermostat at T_th = 1: the gas
     stays homogeneous at T = T_th with the HCS temperature ratio gamma (the thermostat's D_i

@@ -20,13 +20,12 @@ from granmix.figures.base import curve
 ROOT = Path(__file__).resolve().parents[2]
 
 
-def test_the_shipped_runs_are_of_one_kernel_version_and_complete():
-    """The shipped runs are of one slab kernel version, 2 or later (all versions simulate the
-    same process; 2 made them, the figures say so); the maps are 6 x 6 grids of the
+def test_the_shipped_runs_are_of_this_kernel_and_complete():
+    """Every shipped run is of the current slab kernel; the maps are 6 x 6 grids of the
     (sigma_1/sigma_2, m_1/m_2) plane at alpha = 0.8, the lines have 5 points; the stored sign
     agreement is that of the stored points; the profile windows lie inside the slab."""
     ref = slab_dsmc.shipped()
-    assert 2 <= ref["slab_kernel_version"] <= SLAB_KERNEL_VERSION
+    assert ref["slab_kernel_version"] == SLAB_KERNEL_VERSION
     for name, x1 in slab_dsmc.MAPS.items():
         m = ref["maps"][name]
         pts = m["points"]
@@ -64,10 +63,11 @@ def test_the_figures_draw_the_shipped_runs(slab_data):
     cur = curve(data, "line alpha, second Sonine")
     assert np.all(np.isfinite(cur["Lambda"]))
     # the DSMC map's boundary lies between the RBNE and BNE runs: at x1 = 0.1 every decided
-    # run at m1/m2 <= 0.5 is RBNE and every one at m1/m2 >= 1 is BNE
+    # run at m1/m2 <= 0.5 is RBNE and every decided one at m1/m2 >= 1 (most of them) is BNE
     pts = curve(data, "map x1=0.1, DSMC")
     low, high = pts["mass_ratio"] <= 0.5, pts["mass_ratio"] >= 1
-    assert set(pts["regime"][low]) <= {-1.0, 0.0} and set(pts["regime"][high]) == {1.0}
+    assert set(pts["regime"][low]) <= {-1.0, 0.0} and set(pts["regime"][high]) <= {0.0, 1.0}
+    assert np.sum(pts["regime"][low] == -1.0) > 10 and np.sum(pts["regime"][high] == 1.0) > 10
     for spec in slab_dsmc.FIGURES:
         fig = spec.plot(data)
         assert len(fig.axes) >= 2

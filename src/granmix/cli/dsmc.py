@@ -493,7 +493,8 @@ def _print_segregation(summary: dict) -> None:
                   else "Lambda (DSMC)", shown)
     if lam["valid"]:
         table.add_row("error widened for block correlation",
-                      f"x{lam['factor']:.3g} (lag-1 {lam['lag1_correlation_corrected']:.2f})")
+                      f"x{lam['factor']:.3g} (lag-1 {lam['lag1_correlation_corrected']:.2f}"
+                      f", at least {lam['lag1_correlation_floor']:.2f})")
     for key, name in (("first_sonine", "Lambda[1]"), ("second_sonine", "Lambda[2]"),
                       (f"order_{th.get('sonine_order')}", f"Lambda[{th.get('sonine_order')}]"),
                       ("converged", "Lambda (converged solution)")):

@@ -46,12 +46,19 @@ from ..mixture import Mixture
 from ..theory.diffusion import diffusion_coefficients
 from . import _slab_kernels as SK
 from .measure import SIGNIFICANCE, Estimate, block_estimate, lag1_correlation, trend
-from .slab import SLAB_KERNEL_VERSION, SlabConfig, SlabResult, run_slab
+from .slab import (
+    SLAB_KERNEL_VERSION,
+    SlabConfig,
+    SlabResult,
+    diffusion_time_estimate,
+    run_slab,
+)
 
 __all__ = ["profiles", "fit_lambda", "bulk_window", "knudsen", "steady_state", "summarize",
            "run_segregation", "profile_rows", "KNUDSEN_LAYER", "KNUDSEN_MAX",
            "SONINE_ORDER", "PROFILE_FIELDS", "ESTIMATOR", "correlation_factor",
-           "CORRELATION_CLIP", "gravity_segregation", "predicted_slope", "RISES_ERRORS"]
+           "CORRELATION_CLIP", "gravity_segregation", "predicted_slope", "RISES_ERRORS",
+           "ou_block_correlation", "correlation_floor"]
 
 #: mean free paths (local, at each wall) left out of the fit window on each side
 KNUDSEN_LAYER = 3.0
@@ -67,8 +74,8 @@ RISES_ERRORS = 3.0
 ESTIMATOR = ("least-squares slope of ln(n1/n2) against ln T over the bins of the bulk "
              "window of the time-averaged profiles, Lambda = -slope (eq. 6.1); error: "
              "delete-one-block jackknife widened by sqrt((1 + r)/(1 - r)), r the "
-             "bias-corrected lag-1 correlation of the jackknife pseudo-values clipped to "
-             "[0, 0.9]")
+             "bias-corrected lag-1 correlation of the jackknife pseudo-values, at least "
+             "that of the slowest concentration mode's block means, clipped to [0, 0.9]")
 
 PROFILE_FIELDS = ("n_1", "n_2", "x_1", "ln_n1_over_n2", "T_1", "T_2", "T", "p_zz", "p",
                   "q_z", "u_z", "flux_1", "flux_2")
@@ -151,7 +158,28 @@ def _slope(x: np.ndarray, y: np.ndarray) -> float:
 CORRELATION_CLIP = 0.9
 
 
-def correlation_factor(values) -> dict:
+def ou_block_correlation(blocks_per_time) -> float:
+    """Lag-1 correlation of consecutive block means of an Ornstein-Uhlenbeck mode (correlation
+    e^{-|t|/tau}) for blocks of x = L/tau correlation times:
+    (1 - e^{-x})^2 / (2 (x - 1 + e^{-x})) (0.33 at x = 2, the default blocks of 2 tau_D;
+    1 as x -> 0, 0 as x -> inf)."""
+    x = float(blocks_per_time)
+    if not x > 0:
+        return 1.0
+    e = math.exp(-x)
+    return (1.0 - e) ** 2 / (2.0 * (x - 1.0 + e)) if x > 1e-4 else 1.0 - x / 3.0
+
+
+def correlation_floor(config: SlabConfig) -> float:
+    """The lag-1 block correlation that the slowest concentration mode alone gives this run's
+    blocks, :func:`ou_block_correlation` of L/tau_D with tau_D of
+    :func:`granmix.dsmc.slab.diffusion_time_estimate`: the floor of the correlation used to
+    widen the run's block errors (:func:`correlation_factor`)."""
+    block = config.block_steps * config.dt
+    return ou_block_correlation(block / diffusion_time_estimate(config))
+
+
+def correlation_factor(values, floor: float = 0.0) -> dict:
     r"""Widening of the standard error of the mean of a block series for correlation between
     consecutive blocks (docs/segregation_dsmc.md, "Error bars").
 
@@ -162,24 +190,29 @@ def correlation_factor(values) -> dict:
     mode (lag-k correlation r e^{-(k-1) L/tau}) the true factor 1 + 2r/(1 - e^{-L/tau}) is
     smaller, so the AR(1) factor is on the safe side. r is the sample lag-1 correlation
     r_hat (:func:`granmix.dsmc.measure.lag1_correlation`) corrected for its bias
-    E[r_hat] ~ r - (1 + 4r)/n: r_c = (n r_hat + 1)/(n - 4), clipped to
-    [0, :data:`CORRELATION_CLIP`]. A Monte Carlo of Ornstein-Uhlenbeck block means (n = 20,
-    L/tau = 1, 2, 4, independent) gives chi^2/dof of the widened errors 1.14, 1.09, 1.07,
-    0.93 (the naive errors: 3.4, 2.0, 1.5, 1.1).
+    E[r_hat] ~ r - (1 + 4r)/n: r_c = (n r_hat + 1)/(n - 4), raised to ``floor`` (a slab run
+    passes :func:`correlation_floor`, the correlation its slowest mode alone gives its
+    blocks) and clipped to [0, :data:`CORRELATION_CLIP`]. The floor matters: r_hat of 20
+    blocks has a standard error of about 0.25, and the 94 runs of the Delta t study
+    (docs/segregation_dsmc.md) whose r_c came out below 0.05 had pulls of rms 2.2 against
+    1.0 for the others; with the floor the rms of all is 1.05. A Monte Carlo of
+    Ornstein-Uhlenbeck block means (n = 20, L/tau = 1, 2, 4, independent; no floor) gives
+    chi^2/dof of the widened errors 1.14, 1.09, 1.07, 0.93 (the naive errors: 3.4, 2.0, 1.5,
+    1.1).
 
-    Returns ``{"lag1_correlation": r_hat, "lag1_correlation_corrected": r_c, "factor":
-    sqrt((1 + r_c)/(1 - r_c)), "clipped": r_c reached the upper clip}``."""
+    Returns ``{"lag1_correlation": r_hat, "lag1_correlation_corrected": r_c,
+    "lag1_correlation_floor": floor, "factor": sqrt((1 + r)/(1 - r)) with r the value used,
+    "clipped": r_c or the floor reached the upper clip}``."""
     v = np.asarray(values, dtype=float)
     v = v[np.isfinite(v)]
     n = v.size
+    floor = float(floor)
     r_hat = lag1_correlation([v]) if n >= 6 else math.nan
-    if not math.isfinite(r_hat):
-        return {"lag1_correlation": r_hat, "lag1_correlation_corrected": math.nan,
-                "factor": 1.0, "clipped": False}
-    r_c = (n * r_hat + 1.0) / (n - 4.0)
-    clipped = r_c >= CORRELATION_CLIP
-    r_use = min(max(r_c, 0.0), CORRELATION_CLIP)
+    r_c = (n * r_hat + 1.0) / (n - 4.0) if math.isfinite(r_hat) else math.nan
+    clipped = (math.isfinite(r_c) and r_c >= CORRELATION_CLIP) or floor >= CORRELATION_CLIP
+    r_use = min(max(r_c if math.isfinite(r_c) else 0.0, floor, 0.0), CORRELATION_CLIP)
     return {"lag1_correlation": r_hat, "lag1_correlation_corrected": r_c,
+            "lag1_correlation_floor": floor,
             "factor": math.sqrt((1.0 + r_use) / (1.0 - r_use)), "clipped": bool(clipped)}
 
 
@@ -195,7 +228,7 @@ def _jackknife(result: SlabResult, config: SlabConfig, statistic) -> tuple[Estim
                                               **correlation_factor([])}
     loo = np.array([statistic(_pooled(result, config, drop=b)) for b in range(nb)])
     err = math.sqrt((nb - 1) / nb * float(np.sum((loo - loo.mean()) ** 2)))
-    corr = correlation_factor(nb * full - (nb - 1) * loo)
+    corr = correlation_factor(nb * full - (nb - 1) * loo, correlation_floor(config))
     return (Estimate(float(full), err * corr["factor"], nb),
             {"error_independent_blocks": err, **corr})
 
@@ -502,10 +535,12 @@ def summarize(result: SlabResult, config: SlabConfig, window=None,
                     (Estimate(math.nan, math.nan, 0), {"error_independent_blocks": math.nan,
                                                        **correlation_factor([])}))
     if lam_err["clipped"]:
+        r_max = max(r for r in (lam_err["lag1_correlation_corrected"],
+                                lam_err["lag1_correlation_floor"]) if math.isfinite(r))
         reasons.append("consecutive blocks are too strongly correlated for the error bar of "
-                       "Lambda (bias-corrected lag-1 correlation "
-                       f"{lam_err['lag1_correlation_corrected']:.2f} >= {CORRELATION_CLIP}): "
-                       "use longer blocks (--block-length)")
+                       "Lambda (lag-1 correlation, bias-corrected or that of the slowest "
+                       f"mode, {r_max:.2f} >= {CORRELATION_CLIP}): use longer blocks "
+                       "(--block-length)")
     steady = steady_state(result, config)
     reasons.extend(steady["reasons"])
     kn = knudsen(pooled, config, win) if mask.sum() >= 3 else {"temperature_max": math.nan,
