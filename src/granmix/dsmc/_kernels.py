@@ -246,10 +246,13 @@ _U23 = 2.0 ** -23
 
 
 @njit(cache=True, inline="always")
-def _outside_inner(key, k, x, negative, n):
-    """The rest of a ziggurat try whose abscissa x of strip k fell outside the strip's inner
-    rectangle: the tail beyond r for k = 0 (Marsaglia's exponential rejection, two draws per
-    try), else the wedge test (one draw). Returns (accepted, number, next unused draw)."""
+def _ziggurat_try(key, k, x, negative, n):
+    """One ziggurat try with abscissa x in strip k: accepted at once inside the strip's inner
+    rectangle; outside it, the tail beyond r for k = 0 (Marsaglia's exponential rejection,
+    two draws per try) or else the wedge test (one draw). Returns (accepted, number, next
+    unused draw)."""
+    if x < _ZIG_X[k + 1]:
+        return True, (-x if negative else x), n
     if k == 0:
         while True:
             e = -np.log(_uniform_pos(key, n)) / _ZIG_R
@@ -281,9 +284,7 @@ def _normal_slot(key, slot, n):
         k = np.int64(u & _MASK8)  # not int(): numba makes that 5 times slower
         negative = ((u >> _S8) & _ONE) != 0
         x = np.float64(np.int64(u >> _S11N)) * _U53 * _ZIG_X[k]
-        if x < _ZIG_X[k + 1]:
-            return (-x if negative else x), n
-        ok, z, n = _outside_inner(key, k, x, negative, n)
+        ok, z, n = _ziggurat_try(key, k, x, negative, n)
         if ok:
             return z, n
         u = _mix(key, n)
@@ -309,12 +310,8 @@ def _normal_half(key, slot, high, n):
     k = np.int64(w & _MASK8)
     negative = ((w >> _S8) & _ONE) != 0
     x = np.float64(np.int64(w >> _S9)) * _U23 * _ZIG_X[k]
-    if x < _ZIG_X[k + 1]:
-        return (-x if negative else x), n
-    ok, z, n = _outside_inner(key, k, x, negative, n)
-    if ok:
-        return z, n
-    return _normal(key, n)
+    ok, z, n = _ziggurat_try(key, k, x, negative, n)
+    return (z, n) if ok else _normal(key, n)
 
 
 @njit(inline="always")
