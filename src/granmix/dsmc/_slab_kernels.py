@@ -293,9 +293,8 @@ def collide_cells(V, d, masses, start, cls_i, cls_j, cls_k, cls_alpha, dt, rng_s
     variance ``kick_variance[i]`` = 2 D_i dt; the normal numbers are the ziggurat's
     (:func:`granmix.dsmc._kernels.fill_normals`) of stream ``key_wall``, one number per
     velocity component, number a d + k for component k of particle a (``normals``: scratch
-    space of at least N d doubles); ``heat[i]`` += the kinetic
-    energy the kicks gave to species i. ``rng_state`` entries 0, 1, 3, 4 (and 5 with kicks)
-    advance (in place).
+    space of at least N d doubles); ``heat[i]`` += the kinetic energy the kicks gave to
+    species i. ``rng_state`` entries 0, 1, 3, 4 (and 5 with kicks) advance (in place).
 
     Candidate times: the waiting times Exp(1)/R of a cell are drawn as -log(u)/R, their sum
     since the last change of R as -log(prod u)/R: the clock passes the end of the phase when

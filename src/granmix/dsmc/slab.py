@@ -70,10 +70,11 @@ __all__ = ["SlabConfig", "SlabResult", "run_slab", "WALLS", "SLAB_KERNEL_VERSION
 #: recorded with every slab result and part of the checkpoint fingerprint (bump when the
 #: simulated process or its random numbers change). 2: normal numbers by the ziggurat, the
 #: thermostat's kick of dt between two collision half-steps (was dt/2 on each side of the
-#: collisions), samples taken inside the merged stream. 3: the kicks inside the collision
-#: kernel, cell by cell; one logarithm per change of the rate instead of one per candidate;
-#: the class uniform doubles as the acceptance uniform; both particle indices from one draw;
-#: a flight that meets no wall skips the crossing times
+#: collisions), samples taken inside the merged stream. 3: the particles sorted in memory by
+#: cell within each species; the kicks inside the collision kernel, cell by cell; one
+#: logarithm per change of the rate instead of one per candidate; the class uniform doubles
+#: as the acceptance uniform; both particle indices from one draw; two normal numbers per
+#: draw; a flight that meets no wall skips the crossing times
 SLAB_KERNEL_VERSION = 3
 WALLS = ("diffuse", "specular")
 
@@ -321,7 +322,7 @@ class SlabConfig:
 
 #: default Delta t as a fraction of the shortest local mean free time (was 0.2 up to slab
 #: kernel version 2; the Delta t study of Lambda in docs/segregation_dsmc.md, "Convergence in
-#: Delta t and Delta z", finds no bias at 0.5 and 0.8 within 1-2 %)
+#: Delta t and Delta z", puts its bias at -0.75 +- 0.43 % at 0.5)
 TIME_STEP_FRACTION = 0.5
 #: default Delta z as a fraction of the shortest local mean free path
 CELL_FRACTION = 0.25
