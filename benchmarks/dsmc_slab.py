@@ -3,7 +3,8 @@
 1. Collisions per second of the slab (the whole step: free flight with the walls, cell sort,
    collisions, thermostat, sampling; `granmix.dsmc.slab.run_slab`) and of the homogeneous
    kernel (`granmix.dsmc.run.advance`) at the same N, mixture and alpha, in the same run, one
-   core each (NUMBA_NUM_THREADS = 1), and their ratio, at the default time step and at the
+   core each (NUMBA_NUM_THREADS = 1), and their ratio (the median of three, the two rates
+   measured in turn: the VM's speed drifts), at the default time step and at the
    other ones of the Delta t study of Lambda (0.2, 0.5, 0.8 of the cold-wall mean free time:
    the per-particle passes of a step are a fixed cost, so the rate grows with the step).
    Issue 12's goal: the slab >= 50 % of the homogeneous rate. Then where a slab step's time
@@ -126,15 +127,22 @@ def main() -> None:
                          thermostat_temperature=2.0, transient=2.0, blocks=10,
                          block_length=0.5, seed=3))  # compile
     homogeneous_rate(mix, 2000, 1e-2)  # compile
-    slab, slab_wall, slab_coll = slab_rate(short)
-    homo = homogeneous_rate(mix, n, 5.0)
+    # the VM's speed drifts by several per cent within a minute: the two rates are measured
+    # in turn, three times, and the median of the three ratios is the figure
+    pairs = []
+    for _ in range(3):
+        slab, slab_wall, slab_coll = slab_rate(short)
+        pairs.append((slab, homogeneous_rate(mix, n, 5.0), slab_wall, slab_coll))
+    ratios = [s_ / h_ for s_, h_, _, _ in pairs]
+    slab, homo, slab_wall, slab_coll = pairs[int(np.argsort(ratios)[1])]
     print(f"[1] N = {n}, x1 = 0.5, m1/m2 = 2, alpha = 0.9, one core:")
     print(f"    slab (walls 3/1, thermostat 2, H = 20, whole step): {slab:.3e} collisions/s "
           f"({slab_coll:.3e} collisions in {slab_wall:.1f} s)")
     print(f"    homogeneous kernel: {homo:.3e} collisions/s")
-    print(f"    slab / homogeneous = {slab / homo:.2f} (goal >= 0.5) at the default "
+    print(f"    slab / homogeneous = {float(np.median(ratios)):.2f} (goal >= 0.5) at the default "
           f"time step {short.dt:.4f} ({TIME_STEP_FRACTION:g} of the cold-wall mean free "
-          "time)")
+          f"time): the median of {', '.join(f'{r:.2f}' for r in ratios)}, the two rates "
+          "measured in turn")
     tau = short.local_scales()["mean_free_time_min"]
     for fraction in sorted({0.2, 0.5, 0.8} - {TIME_STEP_FRACTION}):
         other = dataclasses.replace(short, time_step=fraction * tau)

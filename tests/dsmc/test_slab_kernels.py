@@ -103,6 +103,31 @@ def test_the_sample_inside_the_stream_is_the_sample_between_two_half_streams(gra
     assert sums[:, :, SK.COUNT].sum() == 3000
 
 
+@pytest.mark.parametrize("d", [2, 3])
+def test_sample_bins_adds_every_particle_to_its_bin(d):
+    """The per-bin sums (count, v_z, v_z^2, v^2, v^2 v_z) per species equal numpy's, for
+    particles sorted by height within each species (the runs the kernel keeps in registers)
+    and for unsorted ones; z = H goes to the last bin."""
+    rng = np.random.default_rng(5)
+    n, nb, h = 5000, 12, 6.0
+    off = np.array([0, 2000, n], dtype=np.int64)
+    Z = rng.random(n) * h
+    Z[off[0]:off[1]].sort()
+    Z[-1] = h
+    V = rng.standard_normal((n, d))
+    sums = np.zeros((nb, 2, SK.NSUM))
+    SK.sample_bins(Z, V, d, off, h / nb, nb, sums)
+    b = np.minimum((Z / (h / nb)).astype(int), nb - 1)
+    v2 = (V ** 2).sum(1)
+    for i in range(2):
+        sl = slice(off[i], off[i + 1])
+        for k in range(nb):
+            m = b[sl] == k
+            vz, w = V[sl][m, 0], v2[sl][m]
+            want = [m.sum(), vz.sum(), (vz * vz).sum(), w.sum(), (w * vz).sum()]
+            np.testing.assert_allclose(sums[k, i], want, rtol=1e-12, atol=1e-10)
+
+
 def test_ziggurat_normal_numbers():
     """The ziggurat (granmix.dsmc._kernels): its 256 strips have equal areas to rounding; 10^6
     numbers pass the KS test against N(0, 1) and have its variance and fourth moment within 5

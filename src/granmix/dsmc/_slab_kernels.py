@@ -131,21 +131,6 @@ def _top_crossing(z, vz, g, height):
     return 2.0 * (height - z) / (vz + np.sqrt(disc))
 
 
-@njit(cache=True, inline="always")
-def _sample_one(Z, V, a, d, i, dzb, nbins, sums):
-    """Add particle ``a`` (species i) to its sampling bin (:func:`sample_bins`)."""
-    b = min(int(Z[a] / dzb), nbins - 1)
-    vz = V[a, 0]
-    v2 = 0.0
-    for m in range(d):
-        v2 += V[a, m] * V[a, m]
-    sums[b, i, COUNT] += 1.0
-    sums[b, i, VZ] += vz
-    sums[b, i, VZ2] += vz * vz
-    sums[b, i, V2] += v2
-    sums[b, i, V2VZ] += v2 * vz
-
-
 @njit(cache=True)
 def stream(Z, V, d, off, masses, dt, height, gravity, diffuse, wall_temperatures, rng_state,
            wall_sums, sums, dzb):
@@ -436,7 +421,38 @@ def collide_cells(V, d, masses, start, cls_i, cls_j, cls_k, cls_alpha, dt, rng_s
 def sample_bins(Z, V, d, off, dzb, nbins, sums):
     """Add one sample of every particle to the per-bin, per-species sums (in place):
     ``sums[b, i]`` += (1, v_z, v_z^2, v^2, v^2 v_z) over the particles of species i with
-    floor(z/dzb) = b (the last bin takes z = H)."""
+    floor(z/dzb) = b (the last bin takes z = H).
+
+    The particles are sorted by cell (:func:`sort_into_cells`), so consecutive ones mostly
+    share a bin: the five sums are kept in registers while the bin stays the same and added
+    to ``sums`` when it changes (twice as fast as adding every particle to memory)."""
+    inv = 1.0 / dzb
     for i in range(off.shape[0] - 1):
+        cur = -1
+        c0 = c1 = c2 = c3 = c4 = 0.0
         for a in range(off[i], off[i + 1]):
-            _sample_one(Z, V, a, d, i, dzb, nbins, sums)
+            b = min(np.int64(Z[a] * inv), nbins - 1)
+            if b != cur:
+                if cur >= 0:
+                    sums[cur, i, COUNT] += c0
+                    sums[cur, i, VZ] += c1
+                    sums[cur, i, VZ2] += c2
+                    sums[cur, i, V2] += c3
+                    sums[cur, i, V2VZ] += c4
+                cur = b
+                c0 = c1 = c2 = c3 = c4 = 0.0
+            vz = V[a, 0]
+            v2 = vz * vz
+            for m in range(1, d):
+                v2 += V[a, m] * V[a, m]
+            c0 += 1.0
+            c1 += vz
+            c2 += vz * vz
+            c3 += v2
+            c4 += v2 * vz
+        if cur >= 0:
+            sums[cur, i, COUNT] += c0
+            sums[cur, i, VZ] += c1
+            sums[cur, i, VZ2] += c2
+            sums[cur, i, V2] += c3
+            sums[cur, i, V2VZ] += c4
