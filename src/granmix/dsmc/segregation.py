@@ -160,7 +160,7 @@ CORRELATION_CLIP = 0.9
 
 def ou_block_correlation(blocks_per_time) -> float:
     """Lag-1 correlation of consecutive block means of an Ornstein-Uhlenbeck mode (correlation
-    e^{-|t|/tau}) for blocks of x = L/tau correlation times:
+    exp(-abs(t)/tau)) for blocks of x = L/tau correlation times:
     (1 - e^{-x})^2 / (2 (x - 1 + e^{-x})) (0.33 at x = 2, the default blocks of 2 tau_D;
     1 as x -> 0, 0 as x -> inf)."""
     x = float(blocks_per_time)
