@@ -430,8 +430,9 @@ def sample_bins(Z, V, d, off, dzb, nbins, sums):
     for i in range(off.shape[0] - 1):
         cur = -1
         c0 = c1 = c2 = c3 = c4 = 0.0
-        for a in range(off[i], off[i + 1]):
-            b = min(np.int64(Z[a] * inv), nbins - 1)
+        end = off[i + 1]
+        for a in range(off[i], end + 1):  # a = end: the last run's sums are added
+            b = min(np.int64(Z[a] * inv), nbins - 1) if a < end else -1
             if b != cur:
                 if cur >= 0:
                     sums[cur, i, COUNT] += c0
@@ -439,6 +440,8 @@ def sample_bins(Z, V, d, off, dzb, nbins, sums):
                     sums[cur, i, VZ2] += c2
                     sums[cur, i, V2] += c3
                     sums[cur, i, V2VZ] += c4
+                if b < 0:
+                    break
                 cur = b
                 c0 = c1 = c2 = c3 = c4 = 0.0
             vz = V[a, 0]
@@ -450,9 +453,3 @@ def sample_bins(Z, V, d, off, dzb, nbins, sums):
             c2 += vz * vz
             c3 += v2
             c4 += v2 * vz
-        if cur >= 0:
-            sums[cur, i, COUNT] += c0
-            sums[cur, i, VZ] += c1
-            sums[cur, i, VZ2] += c2
-            sums[cur, i, V2] += c3
-            sums[cur, i, V2VZ] += c4
