@@ -418,10 +418,13 @@ class _Stepper:
         self._cell = np.empty(state.Z.shape[0], dtype=np.int64)
         self.walls_t = np.array(config.wall_temperatures, dtype=float)
         self.diffuse = 1 if config.walls == "diffuse" else 0
-        self.kick_variance = 2.0 * config.thermostat_diffusivities() * config.dt  # 2 D_i dt
-        self.thermostat = config.thermostat_temperature is not None
+        # the discretization, resolved once (SlabConfig derives it on every access)
+        self.dt, self.dz, self.cells = config.dt, config.dz, config.cells
+        self.dzb = float(config.height) / config.nbins  # sampling bin width
+        self.kick_variance = 2.0 * config.thermostat_diffusivities() * self.dt  # 2 D_i dt
         # scratch space of the thermostat's normal numbers (one per velocity component)
-        self.normals = np.empty(state.V.size if self.thermostat else 0)
+        thermostat = config.thermostat_temperature is not None
+        self.normals = np.empty(state.V.size if thermostat else 0)
         self._no_sample = np.zeros((0, 2, SK.NSUM))
 
     def stream(self, dt: float, wall_sums: np.ndarray, sums: np.ndarray | None = None) -> None:
@@ -429,7 +432,7 @@ class _Stepper:
         SK.stream(self.s.Z, self.s.V, self.d, self.s.off, self.masses, dt,
                   float(self.c.height), float(self.c.gravity), self.diffuse, self.walls_t,
                   self.s.rng_state, wall_sums, self._no_sample if sums is None else sums,
-                  float(self.c.height) / self.c.nbins)
+                  self.dzb)
 
     def collide(self, loss: np.ndarray, heat: np.ndarray | None = None) -> None:
         """The velocity part of the step: collisions for dt, or with the thermostat
@@ -441,14 +444,14 @@ class _Stepper:
         self.sort()
         cls_i, cls_j, cls_k, cls_alpha = self.cls
         SK.collide_cells(self.s.V, self.d, self.masses, self.start, cls_i, cls_j, cls_k,
-                         cls_alpha, self.c.dt, self.s.rng_state, self.s.counts, loss,
+                         cls_alpha, self.dt, self.s.rng_state, self.s.counts, loss,
                          self.kick_variance, self.normals, heat)
 
     def sort(self) -> None:
         """Sort the particles by cell within each species (:func:`_slab_kernels.sort_into_cells`;
         the state's arrays are swapped with the stepper's second copy)."""
-        SK.sort_into_cells(self.s.Z, self.s.V, self.s.off, self.c.dz, self.c.cells,
-                           self.start, self._Z, self._V, self._cell)
+        SK.sort_into_cells(self.s.Z, self.s.V, self.s.off, self.dz, self.cells, self.start,
+                           self._Z, self._V, self._cell)
         self.s.Z, self._Z = self._Z, self.s.Z
         self.s.V, self._V = self._V, self.s.V
 
@@ -457,12 +460,11 @@ class _Stepper:
         """``steps`` Strang steps (half-streams merged), sampling after every
         ``sample_every``-th one (None: no samples; the sample is taken inside the merged
         stream, at the step boundary); returns the number of samples."""
-        dt = self.c.dt
+        dt = self.dt
         samples = 0
         heat = np.zeros(2) if heat is None else heat
         if steps <= 0:
             return 0
-        dzb = float(self.c.height) / self.c.nbins
         self.stream(0.5 * dt, wall_sums)
         for k in range(1, steps + 1):
             self.collide(loss, heat)
@@ -470,8 +472,8 @@ class _Stepper:
             if k == steps:
                 self.stream(0.5 * dt, wall_sums)
                 if sample:
-                    SK.sample_bins(self.s.Z, self.s.V, self.d, self.s.off, dzb, self.c.nbins,
-                                   sums)
+                    SK.sample_bins(self.s.Z, self.s.V, self.d, self.s.off, self.dzb,
+                                   sums.shape[0], sums)
             elif sample:
                 self.stream(dt, wall_sums, sums)
             else:
