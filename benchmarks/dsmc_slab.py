@@ -89,7 +89,7 @@ def step_breakdown(config: SlabConfig, steps: int = 300) -> dict[str, float]:
     c0 = int(state.counts[0])
     for k in range(1, steps + 1):
         timed("sort", st.sort)
-        timed("collisions and kicks", SK.collide_cells, state.V, st.d, st.masses, st.start,
+        timed("collisions and kicks", SK.collide_cells, state.V, st.d, st.masses, st.start, st.top,
               cls_i, cls_j, cls_k, cls_alpha, config.dt, state.rng_state, state.counts, loss,
               st.kick_variance, st.normals, heat)
         timed("stream (with samples)", st.stream, config.dt, walls,

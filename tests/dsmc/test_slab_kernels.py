@@ -181,13 +181,13 @@ def test_thermostat_kicks_have_the_set_variance_and_their_energy_is_counted():
     rng, off, rs = _state(n, d)
     V = np.zeros((n, d))
     Z = np.sort(rng.random(n) * 3.5)  # sorted by cell within each species
-    start = np.zeros((2, ncell + 1), dtype=np.int64)
+    start, top = np.zeros((2, ncell + 1), dtype=np.int64), np.zeros((2, ncell))
     SK.sort_into_cells(Z, V.copy(), off, 0.5, ncell, start, np.empty(n), np.empty((n, d)),
-                       np.empty(n, dtype=np.int64))
+                       np.empty(n, dtype=np.int64), top)
     masses = np.array([2.0, 1.0])
     energy, loss, counts = np.zeros(2), np.zeros(3), np.zeros(2, dtype=np.int64)
     cls = (np.array([0, 0, 1]), np.array([0, 1, 1]), np.zeros(3), np.ones(3))
-    SK.collide_cells(V, d, masses, start, *cls, 0.1, rs, counts, loss,
+    SK.collide_cells(V, d, masses, start, top, *cls, 0.1, rs, counts, loss,
                      np.array([0.04, 0.01]), np.empty(V.size), energy)
     assert counts[0] == 0 and not loss.any() and int(rs[5]) > n * d // 2  # 2 per draw
     for i, s in ((0, 0.2), (1, 0.1)):
@@ -204,30 +204,38 @@ def test_thermostat_kicks_have_the_set_variance_and_their_energy_is_counted():
 def test_sort_into_cells_orders_every_species_by_cell():
     """The sort keeps every particle (its height and velocity rows) in its species' block,
     orders each block by cell (stably: a sorted block is left as it is) and gives the cell
-    boundaries; heights 0, H and just below H land in the first and last cells."""
+    boundaries; heights 0, H and just below H land in the first and last cells. The largest
+    squared speed of every species in every cell (0 for an empty one) comes with it, in two
+    and three dimensions."""
     rng = np.random.default_rng(2)
     n, ncell, h = 1000, 7, 3.5
-    Z = rng.random(n) * h
-    Z[:3] = (0.0, h, h - 1e-15)
-    V = rng.standard_normal((n, 3))
-    off = np.array([0, 400, n], dtype=np.int64)
-    start = np.zeros((2, ncell + 1), dtype=np.int64)
-    Z2, V2, cell = np.empty(n), np.empty((n, 3)), np.empty(n, dtype=np.int64)
-    SK.sort_into_cells(Z, V, off, h / ncell, ncell, start, Z2, V2, cell)
-    for i in range(2):
-        lo, hi = off[i], off[i + 1]
-        assert start[i, 0] == lo and start[i, ncell] == hi
-        key = np.minimum((Z[lo:hi] / (h / ncell)).astype(int), ncell - 1)
-        perm = lo + np.argsort(key, kind="stable")
-        np.testing.assert_array_equal(Z2[lo:hi], Z[perm])
-        np.testing.assert_array_equal(V2[lo:hi], V[perm])
-        for c in range(ncell):
-            block = Z2[start[i, c]:start[i, c + 1]]
-            assert np.all(np.minimum((block / (h / ncell)).astype(int), ncell - 1) == c)
-    Z3, V3 = np.empty(n), np.empty((n, 3))
-    SK.sort_into_cells(Z2, V2, off, h / ncell, ncell, start, Z3, V3, cell)
-    np.testing.assert_array_equal(Z3, Z2)
-    np.testing.assert_array_equal(V3, V2)
+    for d in (2, 3):
+        Z = rng.random(n) * h
+        Z[:3] = (0.0, h, h - 1e-15)
+        # no particle of species 1 in cell 1 (0.5 <= z < 1)
+        Z[3:403] = np.where(Z[3:403] < 1.0, Z[3:403] + 1.0, Z[3:403])
+        V = rng.standard_normal((n, d))
+        off = np.array([0, 403, n], dtype=np.int64)
+        start, top = np.zeros((2, ncell + 1), dtype=np.int64), np.full((2, ncell), -1.0)
+        Z2, V2, cell = np.empty(n), np.empty((n, d)), np.empty(n, dtype=np.int64)
+        SK.sort_into_cells(Z, V, off, h / ncell, ncell, start, Z2, V2, cell, top)
+        for i in range(2):
+            lo, hi = off[i], off[i + 1]
+            assert start[i, 0] == lo and start[i, ncell] == hi
+            key = np.minimum((Z[lo:hi] / (h / ncell)).astype(int), ncell - 1)
+            perm = lo + np.argsort(key, kind="stable")
+            np.testing.assert_array_equal(Z2[lo:hi], Z[perm])
+            np.testing.assert_array_equal(V2[lo:hi], V[perm])
+            for c in range(ncell):
+                block = Z2[start[i, c]:start[i, c + 1]]
+                assert np.all(np.minimum((block / (h / ncell)).astype(int), ncell - 1) == c)
+                w2 = np.sum(V2[start[i, c]:start[i, c + 1]] ** 2, axis=1)
+                assert top[i, c] == (np.max(w2) if len(w2) else 0.0)
+        assert top[0, 1] == 0.0 and top[1, 1] > 0.0
+        Z3, V3 = np.empty(n), np.empty((n, d))
+        SK.sort_into_cells(Z2, V2, off, h / ncell, ncell, start, Z3, V3, cell, top)
+        np.testing.assert_array_equal(Z3, Z2)
+        np.testing.assert_array_equal(V3, V2)
 
 
 def _box(d, alpha, gravity=0.0, walls="specular", n=3000, thermostat=None):

@@ -215,34 +215,57 @@ def stream(Z, V, d, off, masses, dt, height, gravity, diffuse, wall_temperatures
     rng_state[5] = n
 
 
+@njit(inline="always")
+def _sort_species(Z, V, lo, hi, i, dz, ncell, start, Z_out, V_out, cell, top, D):
+    """:func:`sort_into_cells` for the particles ``lo <= a < hi`` of species i, with D
+    velocity components (a constant where the caller can give one: the copy loop unrolled)."""
+    for c in range(ncell + 1):
+        start[i, c] = 0
+    for a in range(lo, hi):
+        c = min(int(Z[a] / dz), ncell - 1)
+        cell[a] = c
+        start[i, c + 1] += 1
+    start[i, 0] = lo
+    for c in range(ncell):
+        start[i, c + 1] += start[i, c]
+        top[i, c] = 0.0
+    fill = start[i, :ncell].copy()
+    for a in range(lo, hi):
+        c = cell[a]
+        q = fill[c]
+        fill[c] = q + 1
+        Z_out[q] = Z[a]
+        w2 = 0.0
+        for m in range(D):
+            v = V[a, m]
+            V_out[q, m] = v
+            w2 += v * v
+        top[i, c] = max(top[i, c], w2)
+
+
 @njit(cache=True)
-def sort_into_cells(Z, V, off, dz, ncell, start, Z_out, V_out, cell):
+def sort_into_cells(Z, V, off, dz, ncell, start, Z_out, V_out, cell, top):
     """Counting sort of the particles by cell within each species, cell = floor(z/dz) (the
     last cell takes z = H): the particles of species i are written to ``Z_out``/``V_out`` in
     the order of their cells (stable: the order within a cell is kept), so that those in cell
     c are ``start[i, c] <= a < start[i, c + 1]``, a range inside ``off[i]:off[i + 1]``.
-    ``start`` has shape (2, ncell + 1); ``cell`` (N integers) is scratch space (in place).
+    ``start`` has shape (2, ncell + 1); ``cell`` (N integers) is scratch space; ``top[i, c]``
+    (shape (2, ncell)) gets the largest squared speed of species i in cell c, the collision
+    kernel's first speed bound (:func:`collide_cells`; all in place).
 
     Particles move little in a step, so the sorted order changes little and the writes are
     nearly sequential; the collision kernel then reads each cell's particles from one
     contiguous block of memory."""
     for i in range(off.shape[0] - 1):
-        for c in range(ncell + 1):
-            start[i, c] = 0
-        for a in range(off[i], off[i + 1]):
-            c = min(int(Z[a] / dz), ncell - 1)
-            cell[a] = c
-            start[i, c + 1] += 1
-        start[i, 0] = off[i]
-        for c in range(ncell):
-            start[i, c + 1] += start[i, c]
-        fill = start[i, :ncell].copy()
-        for a in range(off[i], off[i + 1]):
-            q = fill[cell[a]]
-            fill[cell[a]] = q + 1
-            Z_out[q] = Z[a]
-            for m in range(V.shape[1]):
-                V_out[q, m] = V[a, m]
+        if V.shape[1] == 3:
+            _sort_species(Z, V, off[i], off[i + 1], i, dz, ncell, start, Z_out, V_out, cell,
+                          top, 3)
+        elif V.shape[1] == 2:
+            _sort_species(Z, V, off[i], off[i + 1], i, dz, ncell, start, Z_out, V_out, cell,
+                          top, 2)
+        else:
+            _sort_species(Z, V, off[i], off[i + 1], i, dz, ncell, start, Z_out, V_out, cell,
+                          top, V.shape[1])
 
 
 @njit(cache=True, inline="always")
@@ -259,15 +282,34 @@ def _class_weights(cls_i, cls_j, cls_k, cnt, vm, W):
     return R
 
 
+@njit(inline="always")
+def _kick(V, normals, lo, hi, s, D):
+    """The thermostat's kicks of particles ``lo <= a < hi`` (D velocity components, a
+    constant where the caller can give one), standard deviation s, number a D + k for
+    component k of particle a: returns (the sum of v'^2 - v^2, the largest v'^2)."""
+    e = 0.0
+    top = 0.0
+    for a in range(lo, hi):
+        w2 = 0.0
+        for m in range(D):
+            dv = s * normals[a * D + m]
+            e += dv * (2.0 * V[a, m] + dv)
+            V[a, m] += dv
+            w2 += V[a, m] * V[a, m]
+        top = max(top, w2)
+    return e, top
+
+
 @njit(cache=True, error_model="numpy")
-def collide_cells(V, d, masses, start, cls_i, cls_j, cls_k, cls_alpha, dt, rng_state, counts,
+def collide_cells(V, d, masses, start, top, cls_i, cls_j, cls_k, cls_alpha, dt, rng_state, counts,
                   loss, kick_variance, normals, heat):
     r"""The velocity part of a time step in every cell (module docstring): the collision
     process for a time ``dt``, or, with the thermostat (``normals`` not empty), collisions for
     dt/2, the thermostat's kicks of dt, collisions for dt/2, one cell at a time (the cell's
     particles stay in cache).
 
-    ``start`` from :func:`sort_into_cells` (two species, particles sorted by cell within
+    ``start`` and ``top`` (the largest squared speed per species and cell, the first speed
+    bounds) from :func:`sort_into_cells` (two species, particles sorted by cell within
     each species); ``cls_k[c]`` is the pair
     rate constant k_c = beta_d sigma_ij^{d-1} / (particles' cell volume) of class c =
     (cls_i[c], cls_j[c]) (the same in every cell: cells of equal width), ``cls_alpha`` its
@@ -316,29 +358,20 @@ def collide_cells(V, d, masses, start, cls_i, cls_j, cls_k, cls_alpha, dt, rng_s
         for i in range(2):
             beg[i] = start[i, cell]
             cnt[i] = start[i, cell + 1] - beg[i]
-            top = 0.0
-            for a in range(beg[i], beg[i] + cnt[i]):
-                w2 = 0.0
-                for m in range(d):
-                    w2 += V[a, m] * V[a, m]
-                top = max(top, w2)
-            vm[i] = np.sqrt(top) * (1.0 + 1e-12)
+            vm[i] = np.sqrt(top[i, cell]) * (1.0 + 1e-12)
         for phase in range(phases):
             if phase == 1:  # the kicks of the cell's particles, and their speed bounds anew
                 for i in range(2):
-                    s = sk[i]
-                    e = 0.0
-                    top = 0.0
-                    for a in range(beg[i], beg[i] + cnt[i]):
-                        w2 = 0.0
-                        for m in range(d):
-                            dv = s * normals[a * d + m]
-                            e += dv * (2.0 * V[a, m] + dv)
-                            V[a, m] += dv
-                            w2 += V[a, m] * V[a, m]
-                        top = max(top, w2)
+                    lo = beg[i]
+                    hi = lo + cnt[i]
+                    if d == 3:
+                        e, w2max = _kick(V, normals, lo, hi, sk[i], 3)
+                    elif d == 2:
+                        e, w2max = _kick(V, normals, lo, hi, sk[i], 2)
+                    else:
+                        e, w2max = _kick(V, normals, lo, hi, sk[i], d)
                     heat[i] += 0.5 * masses[i] * e
-                    vm[i] = np.sqrt(top) * (1.0 + 1e-12)
+                    vm[i] = np.sqrt(w2max) * (1.0 + 1e-12)
             R = _class_weights(cls_i, cls_j, cls_k, cnt, vm, W)
             if R <= 0.0:
                 continue
@@ -426,30 +459,41 @@ def sample_bins(Z, V, d, off, dzb, nbins, sums):
     The particles are sorted by cell (:func:`sort_into_cells`), so consecutive ones mostly
     share a bin: the five sums are kept in registers while the bin stays the same and added
     to ``sums`` when it changes (twice as fast as adding every particle to memory)."""
-    inv = 1.0 / dzb
     for i in range(off.shape[0] - 1):
-        cur = -1
-        c0 = c1 = c2 = c3 = c4 = 0.0
-        end = off[i + 1]
-        for a in range(off[i], end + 1):  # a = end: the last run's sums are added
-            b = min(np.int64(Z[a] * inv), nbins - 1) if a < end else -1
-            if b != cur:
-                if cur >= 0:
-                    sums[cur, i, COUNT] += c0
-                    sums[cur, i, VZ] += c1
-                    sums[cur, i, VZ2] += c2
-                    sums[cur, i, V2] += c3
-                    sums[cur, i, V2VZ] += c4
-                if b < 0:
-                    break
-                cur = b
-                c0 = c1 = c2 = c3 = c4 = 0.0
-            vz = V[a, 0]
-            v2 = vz * vz
-            for m in range(1, d):
-                v2 += V[a, m] * V[a, m]
-            c0 += 1.0
-            c1 += vz
-            c2 += vz * vz
-            c3 += v2
-            c4 += v2 * vz
+        if d == 3:
+            _sample_species(Z, V, off[i], off[i + 1], i, dzb, nbins, sums, 3)
+        elif d == 2:
+            _sample_species(Z, V, off[i], off[i + 1], i, dzb, nbins, sums, 2)
+        else:
+            _sample_species(Z, V, off[i], off[i + 1], i, dzb, nbins, sums, d)
+
+
+@njit(inline="always")
+def _sample_species(Z, V, lo, end, i, dzb, nbins, sums, D):
+    """:func:`sample_bins` for the particles ``lo <= a < end`` of species i, D velocity
+    components (a constant where the caller can give one)."""
+    inv = 1.0 / dzb
+    cur = -1
+    c0 = c1 = c2 = c3 = c4 = 0.0
+    for a in range(lo, end + 1):  # a = end: the last run's sums are added
+        b = min(np.int64(Z[a] * inv), nbins - 1) if a < end else -1
+        if b != cur:
+            if cur >= 0:
+                sums[cur, i, COUNT] += c0
+                sums[cur, i, VZ] += c1
+                sums[cur, i, VZ2] += c2
+                sums[cur, i, V2] += c3
+                sums[cur, i, V2VZ] += c4
+            if b < 0:
+                break
+            cur = b
+            c0 = c1 = c2 = c3 = c4 = 0.0
+        vz = V[a, 0]
+        v2 = vz * vz
+        for m in range(1, D):
+            v2 += V[a, m] * V[a, m]
+        c0 += 1.0
+        c1 += vz
+        c2 += vz * vz
+        c3 += v2
+        c4 += v2 * vz

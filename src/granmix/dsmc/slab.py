@@ -416,6 +416,8 @@ class _Stepper:
         self._Z = np.empty_like(state.Z)
         self._V = np.empty_like(state.V)
         self._cell = np.empty(state.Z.shape[0], dtype=np.int64)
+        # the largest squared speed per species and cell (the sort's, for the collisions)
+        self.top = np.zeros((2, config.cells))
         self.walls_t = np.array(config.wall_temperatures, dtype=float)
         self.diffuse = 1 if config.walls == "diffuse" else 0
         # the discretization, resolved once (SlabConfig derives it on every access)
@@ -443,15 +445,15 @@ class _Stepper:
         heat = np.zeros(2) if heat is None else heat
         self.sort()
         cls_i, cls_j, cls_k, cls_alpha = self.cls
-        SK.collide_cells(self.s.V, self.d, self.masses, self.start, cls_i, cls_j, cls_k,
-                         cls_alpha, self.dt, self.s.rng_state, self.s.counts, loss,
+        SK.collide_cells(self.s.V, self.d, self.masses, self.start, self.top, cls_i, cls_j,
+                         cls_k, cls_alpha, self.dt, self.s.rng_state, self.s.counts, loss,
                          self.kick_variance, self.normals, heat)
 
     def sort(self) -> None:
         """Sort the particles by cell within each species (:func:`_slab_kernels.sort_into_cells`;
         the state's arrays are swapped with the stepper's second copy)."""
         SK.sort_into_cells(self.s.Z, self.s.V, self.s.off, self.dz, self.cells, self.start,
-                           self._Z, self._V, self._cell)
+                           self._Z, self._V, self._cell, self.top)
         self.s.Z, self._Z = self._Z, self.s.Z
         self.s.V, self._V = self._V, self.s.V
 
