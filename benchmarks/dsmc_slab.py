@@ -29,13 +29,13 @@ os.environ.setdefault("NUMBA_NUM_THREADS", "1")
 
 import argparse
 import dataclasses
-import math
 import time
 
 import numpy as np
 
 from granmix import Mixture
 from granmix.dsmc import _slab_kernels as SK
+from granmix.dsmc.measure import weighted_mean
 from granmix.dsmc.parallel import run_tasks
 from granmix.dsmc.run import RunConfig, advance, build_system, start_block
 from granmix.dsmc.segregation import summarize
@@ -170,9 +170,7 @@ def main() -> None:
     t0 = time.perf_counter()
     runs = run_tasks(_timed_lambda, [(c,) for c in configs], workers=2)
     wall = time.perf_counter() - t0
-    w = np.array([1.0 / e ** 2 for _, e, _, _ in runs])
-    lam = float(np.sum(w * np.array([v for v, _, _, _ in runs])) / np.sum(w))
-    err = float(1.0 / math.sqrt(np.sum(w)))
+    lam, err, _ = weighted_mean([v for v, _, _, _ in runs], [e for _, e, _, _ in runs])
     share = float(np.mean([t for _, _, _, t in runs]))
     rel = err / abs(lam)
     need = wall * (share + (1.0 - share) * (rel / 0.02) ** 2)

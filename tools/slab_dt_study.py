@@ -31,6 +31,8 @@ import os
 
 import numpy as np
 
+from granmix.dsmc.measure import weighted_mean
+
 
 def summarize(folder: str) -> dict:
     """Lambda statistics of the runs of one map folder."""
@@ -56,12 +58,10 @@ def summarize(folder: str) -> dict:
         raise SystemExit(f"{folder}: needs at least 2 steady runs of one time step, got "
                          f"{len(values)} runs, time steps {sorted(dts)}")
     v, e = np.array(values), np.array(errors)
-    w = 1.0 / e ** 2
-    wmean = float(np.sum(w * v) / np.sum(w))
+    wmean, werr, chi2 = weighted_mean(v, e)
     return {"folder": folder, "dt": dts.pop(), "tau": taus.pop(), "n": len(v),
             "mean": float(v.mean()), "sem": float(v.std(ddof=1) / math.sqrt(len(v))),
-            "wmean": wmean, "werr": float(1.0 / math.sqrt(np.sum(w))),
-            "chi2": float(np.sum(w * (v - wmean) ** 2)),
+            "wmean": wmean, "werr": werr, "chi2": chi2,
             "pulls": (v - wmean) / e,
             "collisions_per_step": float(np.mean(coll)) if coll else float("nan")}
 

@@ -41,6 +41,7 @@ import warnings
 from pathlib import Path
 
 from granmix import Mixture, diffusion_coefficients
+from granmix.dsmc.measure import weighted_mean
 
 #: the columns of the two table formats of docs/segregation_dsmc.md (elastic validation and
 #: granular slabs), each extended by the wall temperatures, the seed and the converged Lambda
@@ -214,10 +215,7 @@ def main(argv=None) -> None:
         lam = summary["thermal_diffusion_factor"]
         values.append((float(lam["value"]), float(lam["error"])))
     if args.mean and values:
-        w = [1.0 / e ** 2 for _, e in values]
-        mean = sum(wi * v for wi, (v, _) in zip(w, values)) / sum(w)
-        err = 1.0 / math.sqrt(sum(w))
-        chi2 = sum(((v - mean) / e) ** 2 for v, e in values)
+        mean, err, chi2 = weighted_mean(*zip(*values))
         print(f"\nweighted mean {mean:.4f} ± {err:.4f}, chi^2 = {chi2:.2f} for "
               f"{len(values) - 1} degrees of freedom")
 

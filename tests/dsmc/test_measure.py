@@ -124,3 +124,19 @@ def test_error_bars_cover_the_truth_at_the_nominal_rate():
         est = measure.block_estimate(measure.diffusion_blocks(r, (0,))["gk"])
         hits += abs(est.value - 0.8 * (1 - np.exp(-5 / 0.8) / 1.0) ) < 2 * est.error + 0.004
     assert 0.85 < hits / trials <= 1.0
+
+
+def test_weighted_mean_is_the_inverse_variance_mean_with_its_chi2():
+    """Two measurements 1 ± 1 and 3 ± 2: weights 1 and 1/4, mean 7/5, error 2/sqrt(5),
+    chi^2 = (2/5)^2 + (8/5)^2/4; equal errors give the plain mean and error/sqrt(n); bad
+    input is refused with a message."""
+    mean, err, chi2 = measure.weighted_mean([1.0, 3.0], [1.0, 2.0])
+    assert mean == pytest.approx(1.4) and err == pytest.approx(2 / math.sqrt(5))
+    assert chi2 == pytest.approx(0.16 + 0.64)
+    mean, err, chi2 = measure.weighted_mean([0.2, 0.4, 0.3], [0.1] * 3)
+    assert mean == pytest.approx(0.3) and err == pytest.approx(0.1 / math.sqrt(3))
+    assert chi2 == pytest.approx(2.0)
+    for values, errors in (([], []), ([1.0], [1.0, 2.0]), ([1.0], [0.0]),
+                           ([1.0], [math.nan]), ([math.inf], [1.0])):
+        with pytest.raises(ValueError, match="weighted_mean"):
+            measure.weighted_mean(values, errors)

@@ -45,7 +45,7 @@ from .run import ReplicaResult
 __all__ = ["Estimate", "block_estimate", "diffusion", "diffusion_blocks", "hcs",
            "lag1_correlation", "replica_spread", "time_series", "correlation_time",
            "trend", "assess", "MIN_BLOCKS", "WINDOW_START", "SIGNIFICANCE",
-           "VACF_RESOLVED"]
+           "VACF_RESOLVED", "weighted_mean"]
 
 #: fewest blocks whose standard error is trusted (9 degrees of freedom)
 MIN_BLOCKS = 10
@@ -88,6 +88,23 @@ def block_estimate(values: ArrayLike) -> Estimate:
         return Estimate(math.nan, math.nan, 0)
     err = float(np.std(v, ddof=1) / math.sqrt(v.size)) if v.size > 1 else math.nan
     return Estimate(float(np.mean(v)), err, int(v.size))
+
+
+def weighted_mean(values: ArrayLike, errors: ArrayLike) -> tuple[float, float, float]:
+    """Inverse-variance weighted mean of independent measurements with standard errors:
+    ``(mean, its error 1/sqrt(sum w), chi^2 of the values about it)``, w = 1/error^2 (chi^2
+    has len - 1 degrees of freedom). Raises ValueError for no values, unequal lengths or an
+    error that is not a finite number > 0."""
+    v = np.asarray(values, dtype=float).ravel()
+    e = np.asarray(errors, dtype=float).ravel()
+    if v.size == 0 or v.size != e.size:
+        raise ValueError(f"weighted_mean needs as many errors as values, at least one; got "
+                         f"{v.size} values and {e.size} errors")
+    if not (np.all(np.isfinite(v)) and np.all(np.isfinite(e)) and np.all(e > 0)):
+        raise ValueError("weighted_mean needs finite values and finite errors > 0")
+    w = 1.0 / e ** 2
+    mean = float(np.sum(w * v) / np.sum(w))
+    return mean, float(1.0 / math.sqrt(np.sum(w))), float(np.sum(w * (v - mean) ** 2))
 
 
 def lag1_correlation(per_replica_blocks: Sequence[np.ndarray]) -> float:
