@@ -236,3 +236,28 @@ def test_the_thermostat_keeps_a_granular_gas_at_its_temperature():
     assert diag["trend_temperature"]["p_value"] > 1e-3
     pooled = profiles(res.bins.sum(0), res.samples.sum(), cfg)
     assert np.all(np.abs(pooled["n_1"] + pooled["n_2"] - 1.0) < 0.03)  # homogeneous
+
+
+@pytest.mark.parametrize("d, kw, expected", [
+    (3, {"thermostat_temperature": 2.0}, (6, 275, 657, 6264.631827916896, 12.80085618183257,
+                                          817.3865309121868)),
+    (2, {"gravity": 0.1}, (6, 243, 610, 5028.203240544337, 111.70035098373138,
+                           463.2171985058566)),
+])
+def test_the_slab_kernel_version_pins_its_draws(d, kw, expected):
+    """Six steps of a small slab (walls 3/1, alpha = 0.8; d = 3 with the thermostat, d = 2
+    with gravity) give the collisions, candidates and sums that SLAB_KERNEL_VERSION 3 gives.
+    A change of the kernels' draws or of their order makes other runs of the same process:
+    it must bump SLAB_KERNEL_VERSION (the shipped runs of Figs. 18-20 name it) and update
+    these numbers. A speed-up that leaves every run bit for bit as it was passes unchanged.
+    (Six steps: a rounding difference of the platform's exp/log could flip a decision only
+    with a probability of order 1e-16 per decision, so the numbers are portable.)"""
+    mix = Mixture.create(d, 0.4, 2.0, 1.5, alpha=0.8)
+    config = SlabConfig(mix, (3.0, 1.0), height=4.0, particles=300, transient=0.0, blocks=1,
+                        block_length=1.0, seed=12, **kw)
+    r = run_slab(config)
+    steps, collisions, candidates, bins, walls, energy = expected
+    assert (r.steps, r.collisions, r.candidates) == (steps, collisions, candidates)
+    assert float(r.bins.sum()) == pytest.approx(bins, rel=1e-10)
+    assert float(r.walls.sum()) == pytest.approx(walls, rel=1e-10)
+    assert r.final_kinetic_energy == pytest.approx(energy, rel=1e-10)
