@@ -28,8 +28,10 @@ column), for speed: the converged solution takes seconds a point on an idle core
 ``--window-margin M``: re-evaluate every run from its stored block sums (a complete
 checkpoint is read back by ``run_slab(resume=True)`` without further steps) with the window
 [M, H - M] in mean free paths at the mean density instead of the run's own window; the row
-then says so. ``--mean``: after the rows, the weighted mean of Lambda over the runs (1/err^2
-weights) with its error and the chi^2 of the runs about it.
+then says so. ``--mean``: after the rows, the weighted mean of Lambda over the steady runs
+(1/err^2 weights) with its error and the chi^2 of the runs about it; the runs left out (not
+results) are named. In the elastic format, which has no status column, a run that is not
+steady says so next to its Lambda.
 """
 
 from __future__ import annotations
@@ -124,6 +126,8 @@ def cells(run_dir: Path, summary: dict, converged: bool = True) -> dict:
         "wall_time_s_this_invocation", math.nan)
     dev = (lam["value"] - conv) / lam["error"] if lam["error"] > 0 else math.nan
     value = f"**{lam['value']:.3f} ± {lam['error']:.3f}**"
+    # the elastic format has no status column: a run that is not steady says so here
+    flagged = value + ("" if summary["status"] == "steady" else f" ({summary['status']})")
     return {
         "mixture": (f"x₁ = {m['mole_fraction']:g}, m₁/m₂ = {m['mass_ratio']:g}, "
                     f"σ₁/σ₂ = {m['diameter_ratio']:g}"
@@ -139,7 +143,7 @@ def cells(run_dir: Path, summary: dict, converged: bool = True) -> dict:
         "window z (bins)": (f"{win['z'][0]:.1f}–{win['z'][1]:.1f} ({win['bins']})"
                             + ("" if win["rule"].startswith("3 local") else ", given")),
         "bulk x₁": f"{x1:.3f}", "bulk T": f"{tr[0]:.3f}–{tr[1]:.3f}",
-        "Λ DSMC": value,
+        "Λ DSMC": flagged,
         "Λ DSMC (error factor)": f"{value} (×{lam['factor']:.2f})",
         "Λ[1]": f"{th['1']:.3f}", "Λ[2]": f"{th['2']:.3f}", "Λ[6]": f"{th['6']:.3f}",
         "Λ converged": f"{th['conv']:.3f}" if "conv" in th else "—",
@@ -205,7 +209,7 @@ def main(argv=None) -> None:
     print("| " + " | ".join("(Λ − Λ[6])/err" if args.no_converged and c.startswith("(Λ")
                             else c for c in columns) + " |")
     print("|" + "---|" * len(columns))
-    values = []
+    values, left_out = [], []
     for d in args.runs:
         summary = (resummarize(d, args.window_margin, args.format == "gravity" or None)
                    if args.window_margin is not None or args.format == "gravity"
@@ -213,11 +217,15 @@ def main(argv=None) -> None:
         row = cells(d, summary, not args.no_converged)
         print("| " + " | ".join(row[c] for c in columns) + " |", flush=True)
         lam = summary["thermal_diffusion_factor"]
-        values.append((float(lam["value"]), float(lam["error"])))
+        if summary["status"] == "steady":
+            values.append((float(lam["value"]), float(lam["error"])))
+        else:
+            left_out.append(f"seed {summary['config']['seed']} ({summary['status']})")
     if args.mean and values:
         mean, err, chi2 = weighted_mean(*zip(*values))
         print(f"\nweighted mean {mean:.4f} ± {err:.4f}, chi^2 = {chi2:.2f} for "
-              f"{len(values) - 1} degrees of freedom")
+              f"{len(values) - 1} degrees of freedom"
+              + (f"; left out: {', '.join(left_out)}" if left_out else ""))
 
 
 if __name__ == "__main__":

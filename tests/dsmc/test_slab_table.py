@@ -80,3 +80,28 @@ def test_a_gravity_row_has_the_slope_its_prediction_and_the_zero_gravity_criteri
     assert row["Kn_T, Kn_x, Kn_p max"] == "0.019, 0.0043, 0.021"
     # a run without gravity has none of these columns
     assert "rises" not in tool.cells(tmp_path, _summary(), converged=False)
+
+
+def test_a_run_that_is_not_a_result_is_marked_and_left_out_of_the_mean(tmp_path, capsys):
+    """The elastic format has no status column: a run that is not steady says so next to its
+    Lambda; --mean averages the steady runs only (two runs 0.2 ± 0.02 and 0.3 ± 0.02 give
+    0.25 ± 0.0141, chi^2 = 12.5) and names the one left out."""
+    tool = _tool()
+    folders = []
+    for k, (value, status) in enumerate(((0.2, "steady"), (0.3, "steady"),
+                                         (0.9, "not a result"))):
+        s = _summary()
+        s["thermal_diffusion_factor"].update(value=value, error=0.02)
+        s["status"], s["config"]["seed"] = status, 70 + k
+        folder = tmp_path / f"run{k}"
+        folder.mkdir()
+        (folder / "result.json").write_text(json.dumps(s))
+        folders.append(folder)
+    s = json.loads((folders[2] / "result.json").read_text())
+    row = tool.cells(folders[2], s, converged=False)
+    assert row["Λ DSMC"] == "**0.900 ± 0.020** (not a result)"
+    assert row["Λ DSMC (error factor)"] == "**0.900 ± 0.020** (×1.44)"  # status column there
+    tool.main([str(f) for f in folders] + ["--format", "elastic", "--no-converged", "--mean"])
+    out = capsys.readouterr().out
+    assert ("weighted mean 0.2500 ± 0.0141, chi^2 = 12.50 for 1 degrees of freedom; "
+            "left out: seed 72 (not a result)") in out
