@@ -261,3 +261,31 @@ def test_the_slab_kernel_version_pins_its_draws(d, kw, expected):
     assert float(r.bins.sum()) == pytest.approx(bins, rel=1e-10)
     assert float(r.walls.sum()) == pytest.approx(walls, rel=1e-10)
     assert r.final_kinetic_energy == pytest.approx(energy, rel=1e-10)
+
+
+def test_the_trend_test_allows_for_correlated_blocks():
+    """A steady run's block series are correlated (OU block means, blocks of 2 correlation
+    times: lag-1 correlation 0.33, the slab's default): the naive slope test rejects far more
+    than its nominal 1 % of 2000 trend-free series; widened with the residuals' correlation
+    and the floor (the steady-state check's test) it rejects about 1 %. A real drift of
+    0.3 standard deviations per block is still found in most series (about 96 %). (Measured:
+    the naive test rejects 4.9 % at p < 0.01 and 1.0 % at p < 0.001, ten times its nominal
+    rate; the widened one 0.75 % and 0.15 %.)"""
+    from granmix.dsmc.measure import trend
+    from granmix.dsmc.segregation import _trend_p, ou_block_correlation
+
+    rng = np.random.default_rng(5)
+    floor = ou_block_correlation(2.0)
+    b = _ou_block_means(rng, 2000, 20, 2.0)
+    b /= b.std()
+    naive = []
+    for v in b:
+        est = trend([v])
+        naive.append(2 * stats.t.sf(abs(est.value / est.error), est.n - 2))
+    widened = np.array([_trend_p(v, floor)[1] for v in b])
+    assert np.mean(np.array(naive) < 0.01) > 0.03
+    assert np.mean(widened < 0.01) < 0.02
+    drift = b + 0.3 * np.arange(20)[None, :]
+    assert np.mean(np.array([_trend_p(v, floor)[1] for v in drift[:300]]) < 0.01) > 0.8
+    factors = np.array([_trend_p(v, floor)[2] for v in b[:300]])
+    assert np.all(factors >= np.sqrt((1 + floor) / (1 - floor)) - 1e-12)

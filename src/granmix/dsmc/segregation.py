@@ -270,12 +270,29 @@ def knudsen(prof: dict, config: SlabConfig, window) -> dict:
             "limit": KNUDSEN_MAX}
 
 
-def _trend_p(values: np.ndarray) -> tuple[Estimate, float]:
+def _trend_p(values: np.ndarray, floor: float) -> tuple[Estimate, float, float]:
+    """Slope of a block series against the block index, its error widened for the
+    correlation of consecutive blocks, and the two-sided p-value of a zero slope:
+    ``(estimate, p, factor)``.
+
+    The least-squares slope's error assumes independent blocks; consecutive blocks of a
+    slab are correlated (section "Error bars" of docs/segregation_dsmc.md), and for AR(1)
+    residuals of lag-1 correlation r the variance of the slope of a smooth regressor is
+    about (1 + r)/(1 - r) times the naive one, as for the mean. The factor is
+    :func:`correlation_factor` of the residuals about the fitted line (a real drift does not
+    raise it) with the run's ``floor``. Without it the trend tests of 415 slab runs flagged
+    5 runs at p < 10^-3 against 0.8 expected (lag-1 correlations about 0.3)."""
     est = trend([values])
     dof = est.n - 2
     if dof < 1 or not (est.error > 0):
-        return est, math.nan
-    return est, float(2 * stats.t.sf(abs(est.value / est.error), dof))
+        return est, math.nan, math.nan
+    v = np.asarray(values, dtype=float)
+    k = np.arange(v.size, dtype=float)
+    ok = np.isfinite(v)
+    resid = v[ok] - np.mean(v[ok]) - est.value * (k[ok] - np.mean(k[ok]))
+    factor = float(correlation_factor(resid, floor)["factor"])
+    est = Estimate(est.value, est.error * factor, est.n)
+    return est, float(2 * stats.t.sf(abs(est.value / est.error), dof)), factor
 
 
 def steady_state(result: SlabResult, config: SlabConfig) -> dict:
@@ -288,7 +305,9 @@ def steady_state(result: SlabResult, config: SlabConfig) -> dict:
       loss) per unit time and area, block estimate, zero in a steady state (gravity
       exchanges no energy with the walls), with the wall heat fluxes;
     * ``trend_height_difference``, ``trend_temperature``: slopes against the block index of
-      the mean height of species 1 minus that of species 2 and of the mean temperature;
+      the mean height of species 1 minus that of species 2 and of the mean temperature, their
+      errors widened for the correlation of consecutive blocks (``correlation_factor``, as
+      the error of Lambda, with the run's :func:`correlation_floor`; :func:`_trend_p`);
     * ``lag1_correlation`` of the height difference, reported: the correlation of the
       blocks is accounted for in the error of Lambda (:func:`correlation_factor`), which
       :func:`summarize` checks.
@@ -330,11 +349,12 @@ def steady_state(result: SlabResult, config: SlabConfig) -> dict:
         hdiff = heights[:, 0] - heights[:, 1]
         temp = np.nansum(block["T"] * (block["n_1"] + block["n_2"]), 1) / np.nansum(
             block["n_1"] + block["n_2"], 1)
+    floor = correlation_floor(config)
     for key, series, what in (("trend_height_difference", hdiff,
                                "the mean height of species 1 relative to species 2"),
                               ("trend_temperature", temp, "the mean temperature")):
-        est, p = _trend_p(series)
-        out[key] = {**est.as_dict(), "p_value": p}
+        est, p, factor = _trend_p(series, floor)
+        out[key] = {**est.as_dict(), "p_value": p, "correlation_factor": factor}
         if p < SIGNIFICANCE:
             reasons.append(f"{what} drifts over the blocks ({est.value:.3g} ± "
                            f"{est.error:.2g} per block, p = {p:.1g}): not yet steady, use "
