@@ -322,7 +322,8 @@ class SlabConfig:
 
 #: default Delta t as a fraction of the shortest local mean free time (was 0.2 up to slab
 #: kernel version 2; the Delta t study of Lambda in docs/segregation_dsmc.md, "Convergence in
-#: Delta t and Delta z", puts its bias at -0.75 +- 0.43 % at 0.5)
+#: Delta t and Delta z", puts its bias at -0.74 +- 0.41 % at 0.5, and at -0.8 +- 0.6 % for
+#: the elastic m1/m2 = 8, sigma1/sigma2 = 2 mixture of "Elastic validation")
 TIME_STEP_FRACTION = 0.5
 #: default Delta z as a fraction of the shortest local mean free path
 CELL_FRACTION = 0.25
