@@ -261,14 +261,26 @@ def test_table_cache_returns_the_same_arrays_and_respects_its_bound(monkeypatch)
 
 
 @pytest.mark.parametrize("d", [2, 3])
-def test_basis_at_the_nodes_is_the_design_matrix_bit_for_bit(d):
+def test_basis_at_the_nodes_is_the_design_matrix(d):
     """SpeedBasis.at_nodes (scipy's sparse design matrices and the derivative formula) gives
-    exactly the numbers of SpeedBasis.design (dense BSpline evaluation), on grids of several
-    scales, ranges and sizes: the converged solution's results do not depend on which."""
-    for scale, c_max, intervals, outer in ((0.3, 6.5, 26, 4), (1.0, 13.25, 53, 4),
-                                           (1.7, 9.75, 39, 8), (2.9, 40.0, 160, 4)):
+    the numbers of SpeedBasis.design (dense BSpline evaluation): bit for bit at unit scale,
+    where it evaluates them itself, and to rounding at other scales, where it reuses the
+    unit-scale values of the same grid. A second basis of the same range and size reuses
+    them (the same read-only array)."""
+    for scale, c_max, intervals, outer in ((1.0, 6.5, 26, 4), (0.3, 6.5, 26, 4),
+                                           (1.0, 13.25, 53, 4), (1.7, 9.75, 39, 8),
+                                           (2.9, 40.0, 160, 4)):
         b = SpeedBasis(d, scale, c_max, intervals, outer)
         v = b.nodes[0]
         E, Ed = b.at_nodes
-        np.testing.assert_array_equal(E, b.design(v))
-        np.testing.assert_array_equal(Ed, b.design(v, 1))
+        assert not E.flags.writeable and not Ed.flags.writeable
+        if scale == 1.0:
+            np.testing.assert_array_equal(E, b.design(v))
+            np.testing.assert_array_equal(Ed, b.design(v, 1))
+        else:
+            # rounding of the local coordinate (v - t_a)/h, up to v_max/h = intervals eps
+            np.testing.assert_allclose(E, b.design(v), rtol=0, atol=1e-13)
+            np.testing.assert_allclose(Ed * scale, b.design(v, 1) * scale, rtol=0, atol=2e-12)
+            again = SpeedBasis(d, 2 * scale, c_max, intervals, outer)
+            assert again.at_nodes[0] is E
+            np.testing.assert_allclose(again.at_nodes[1] * 2, Ed, rtol=1e-15, atol=0)

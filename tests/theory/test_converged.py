@@ -143,7 +143,7 @@ def _operators_of(m, cutoff=6.5):
                for i, b in enumerate(bases))
     u, zeta, *_ = ops.solve_hcs(u0, float(h.zeta_star) * nu, geom.x, nu)
     du, dzeta = ops.hcs_x_derivative(u, zeta, geom.x)
-    return ops.diffusion_systems(u, du, zeta, dzeta, geom.x), zeta
+    return ops.diffusion_systems(u, du, zeta, dzeta, geom.x), zeta, bases[0].size
 
 
 @pytest.mark.parametrize("args", [
@@ -154,9 +154,9 @@ def _operators_of(m, cutoff=6.5):
 def test_bc_eigenvalues_are_those_of_the_a_family_and_shifted(args):
     """The (B, C) operator's eigenvalues are a and a - zeta/2 for the eigenvalues a of the A
     family's (converged._stability), so one eigenvalue problem of size n decides both."""
-    from granmix.theory.converged import _stability
+    from granmix.theory.converged import _eigenvalues, _stability
 
-    (M, y, a_system, gram), zeta = _operators_of(Mixture(*args))
+    (M, y, a_system, gram), zeta, split = _operators_of(Mixture(*args))
     n = gram.shape[0]
     Ma, _ = a_system(np.zeros(n), np.zeros(n))
     gram2 = np.block([[gram, np.zeros_like(gram)], [np.zeros_like(gram), gram]])
@@ -173,8 +173,16 @@ def test_bc_eigenvalues_are_those_of_the_a_family_and_shifted(args):
             keep[np.argmin(np.where(keep, np.abs(values - rate), np.inf))] = False
         return bool(np.all(values[keep].real > 0))
 
-    assert _stability(Ma[:n], gram, zeta) == (stable(ev, (-0.5 * zeta,)),
-                                               stable(direct, (-0.5 * zeta, -zeta)))
+    assert _stability(Ma[:n], gram, zeta, split) == (stable(ev, (-0.5 * zeta,)),
+                                                      stable(direct, (-0.5 * zeta, -zeta)))
+    # the tracer points' A operator is block triangular, and its eigenvalues are taken from
+    # the diagonal blocks: the same spectrum
+    a = np.linalg.solve(gram, Ma[:n])
+    blocks = not (np.any(a[:split, split:]) and np.any(a[split:, :split]))
+    assert blocks == (args[1] in (0.0, 1.0))
+    mine = _eigenvalues(a, split)
+    assert max(np.min(np.abs(mine - e)) for e in ev) < 1e-10 * np.max(np.abs(ev))
+    assert max(np.min(np.abs(ev - e)) for e in mine) < 1e-10 * np.max(np.abs(ev))
     if args[2] == 5.0:
         assert not stable(direct, (-0.5 * zeta, -zeta))
 
@@ -195,3 +203,69 @@ def test_a_point_solved_again_uses_the_cached_tables_and_gives_the_same_numbers(
         assert getattr(a, k) == getattr(b, k) or (np.isnan(getattr(a, k))
                                                   and np.isnan(getattr(b, k)))
     assert a.flags == 0 and a.cutoff_change <= 1e-5
+
+
+@pytest.mark.parametrize("args", [
+    (3, 0.0, 5.0, 0.5, 1.0, 0.5, 0.5),  # tracer: only species 2's rows are dependent
+    (3, 0.3, 2.0, 1.5, 0.8, 0.7, 0.9),
+    (2, 1.0, 3.0, 2.0, 0.6, 0.8, 0.7),  # x_1 = 1: only species 1's rows
+])
+def test_square_solves_agree_with_least_squares_and_fall_back_where_rows_are_not_dependent(
+        args, monkeypatch):
+    """converged._solve_consistent drops one row per dependency and solves by LU. Its
+    solution of the diffusion systems equals the least-squares one (gelsy) of the whole
+    system to 1e-9 relative; dropping rows that are not dependent (a tracer's) is detected
+    by the check of the dropped rows and answered by least squares."""
+    import scipy.linalg
+
+    from granmix.theory import converged as C
+
+    (M, y, a_system, gram), zeta, split = _operators_of(Mixture(*args))
+    n = gram.shape[0]
+    x1 = args[1]
+    rs = np.linalg.norm(M, axis=1)
+    Mn, yn = M / rs[:, None], y / rs
+    calls = []
+    real = scipy.linalg.lstsq
+    monkeypatch.setattr(scipy.linalg, "lstsq", lambda *a, **k: calls.append(1) or real(*a, **k))
+    reference = real(Mn, yn, lapack_driver="gelsy", check_finite=False)[0]
+    m = Mixture(*args)
+    mass = (float(m.mass_ratio) / (1 + float(m.mass_ratio)), 1 / (1 + float(m.mass_ratio)))
+    last = (split - 1, n - 1)  # the last (tail) row of each species
+    row = last[0] if mass[0] * x1 >= mass[1] * (1 - x1) else last[1]
+    z = C._solve_consistent(Mn, yn, (row, n + row))
+    assert calls == []  # the square solve was accepted
+    # on this short range (6.5 thermal speeds, for speed) the rows are dependent only to
+    # 1e-8..1e-6 (momentum carried beyond the range): the two differ by as much; on the
+    # accepted ranges they agree to rounding (the next test)
+    assert np.max(np.abs(z - reference)) < 1e-4 * np.max(np.abs(reference))
+    if x1 in (0.0, 1.0):  # the other species' rows: the check refuses, least squares answers
+        other = last[1] if row == last[0] else last[0]
+        z = C._solve_consistent(Mn, yn, (other, n + other))
+        assert calls == [1]
+        np.testing.assert_array_equal(z, reference)
+
+
+@pytest.mark.parametrize("args", [
+    (3, 0.5, 1.0, 2.0, 0.7, 0.7, 0.7),
+    (3, 0.5, 2.0, 1.0, 1.0, 1.0, 1.0),  # elastic: the momentum mode at zero
+])
+def test_the_square_solves_give_the_least_squares_results(args, monkeypatch):
+    """The point solved with every consistent system solved by least squares (gelsy, as
+    before the square solves) gives the same coefficients and HCS to 1e-9 relative."""
+    import scipy.linalg
+
+    from granmix.theory import converged as C
+
+    m = Mixture(*args)
+    fast = C.solve_point(m)
+    monkeypatch.setattr(C, "_solve_consistent", lambda M, y, drop, size=0.0: scipy.linalg.lstsq(
+        M, y, lapack_driver="gelsy", check_finite=False)[0])
+    slow = C.solve_point(m)
+    for f in ("D_star", "D_p_star", "D_prime_star", "thermal_diffusion_factor", "zeta"):
+        assert getattr(fast, f) == pytest.approx(getattr(slow, f), rel=1e-9, abs=1e-12), f
+    for i in (0, 1):
+        assert fast.gamma[i] == pytest.approx(slow.gamma[i], rel=1e-10)
+        assert fast.a2[i] == pytest.approx(slow.a2[i], rel=1e-8, abs=1e-12)
+    assert fast.cutoff == slow.cutoff and fast.flags == slow.flags
+    assert fast.diffusion_residual < 1e-10

@@ -28,7 +28,7 @@ import threading
 from collections import OrderedDict
 from dataclasses import astuple, dataclass
 from fractions import Fraction
-from functools import cache, cached_property
+from functools import cache, cached_property, lru_cache
 from math import pi
 
 import numpy as np
@@ -135,7 +135,7 @@ class SpeedBasis:
     @cached_property
     def nodes(self) -> tuple[np.ndarray, np.ndarray]:
         """Outer Gauss nodes v_p and weights w_p v_p^{d-1} (radial measure)."""
-        x, w = np.polynomial.legendre.leggauss(self.outer)
+        x, w = _gauss_legendre(self.outer)
         left = np.arange(self.intervals) * self.h
         v = (left[:, None] + 0.5 * self.h * (x[None, :] + 1)).ravel()
         wv = np.tile(0.5 * self.h * w, self.intervals) * v ** (self.dimension - 1)
@@ -161,20 +161,17 @@ class SpeedBasis:
 
     @cached_property
     def at_nodes(self) -> tuple[np.ndarray, np.ndarray]:
-        """B_a(v_p) and B_a'(v_p) at the outer nodes (dense): the same numbers as
-        :meth:`design` (tested bit for bit), from scipy's sparse design matrices, 2-3 times
-        faster. The nodes are inside (0, v_max). B_a' = 3 B_{a-1,2}/(t_{a+3} - t_a)
-        - 3 B_{a,2}/(t_{a+4} - t_{a+1}) in the quadratic B-splines of the inner knots, the
-        coefficients and the order of the sum being those of scipy's ``BSpline.derivative``."""
-        v = self.nodes[0]
-        t = self.knots
-        cubic = BSpline.design_matrix(v, t, 3).toarray()
-        quad = BSpline.design_matrix(v, t[1:-1], 2).toarray()
-        terms = quad * ((np.ones(1) * 3) / (t[4:-1] - t[1:-4]))[None, :]
-        slope = np.zeros_like(cubic)
-        slope[:, 1:] += terms
-        slope[:, :-1] -= terms
-        return _merge_first_two(cubic, 1), _merge_first_two(slope, 1)
+        """B_a(v_p) and B_a'(v_p) at the outer nodes (dense, read-only): those of the same
+        grid at unit scale (:func:`_unit_values_at_nodes`, computed once per range and size),
+        the slopes divided by ``scale``. They equal :meth:`design` to rounding (tested): the
+        B-splines of uniform knots depend on v/scale only."""
+        if self.scale == 1.0:
+            return _values_at_nodes(self.nodes[0], self.knots)
+        E, Ed = _unit_values_at_nodes(self.dimension, float(self.c_max), self.intervals,
+                                      self.outer)
+        slope = Ed / self.scale
+        slope.flags.writeable = False
+        return E, slope
 
     def integrate(self, values: np.ndarray) -> np.ndarray:
         """int F(V) dV of an isotropic F given at the outer nodes (last axis)."""
@@ -186,6 +183,43 @@ class SpeedBasis:
         E = self.at_nodes[0]
         gram = E.T @ (w[:, None] * E)
         return np.linalg.solve(gram, E.T @ (w * function(v)))
+
+
+@cache
+def _gauss_legendre(points: int) -> tuple[np.ndarray, np.ndarray]:
+    """Gauss-Legendre nodes and weights on [-1, 1] (read-only; numpy's leggauss once)."""
+    x, w = np.polynomial.legendre.leggauss(points)
+    x.flags.writeable = w.flags.writeable = False
+    return x, w
+
+
+def _values_at_nodes(v: np.ndarray, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """B_a(v) and B_a'(v) of the even basis on the clamped knots t (read-only), from scipy's
+    sparse design matrices, 2-3 times faster than :meth:`SpeedBasis.design` and the same
+    numbers bit for bit (tested): B_a' = 3 B_{a-1,2}/(t_{a+3} - t_a)
+    - 3 B_{a,2}/(t_{a+4} - t_{a+1}) in the quadratic B-splines of the inner knots, the
+    coefficients and the order of the sum being those of scipy's ``BSpline.derivative``. The
+    points v are inside (0, v_max)."""
+    cubic = BSpline.design_matrix(v, t, 3).toarray()
+    quad = BSpline.design_matrix(v, t[1:-1], 2).toarray()
+    terms = quad * ((np.ones(1) * 3) / (t[4:-1] - t[1:-4]))[None, :]
+    slope = np.zeros_like(cubic)
+    slope[:, 1:] += terms
+    slope[:, :-1] -= terms
+    out = _merge_first_two(cubic, 1), _merge_first_two(slope, 1)
+    for a in out:
+        a.flags.writeable = False
+    return out
+
+
+@lru_cache(maxsize=32)
+def _unit_values_at_nodes(dimension: int, c_max: float, intervals: int,
+                          outer: int) -> tuple[np.ndarray, np.ndarray]:
+    """:attr:`SpeedBasis.at_nodes` of the grid at unit scale, kept for the next basis of the
+    same range and size (every solve of the converged solution builds new bases; at most 32
+    are kept, 2 x 0.8 MB each at the largest range of level 0)."""
+    b = SpeedBasis(dimension, 1.0, c_max, intervals, outer)
+    return _values_at_nodes(b.nodes[0], b.knots)
 
 
 @dataclass(frozen=True)

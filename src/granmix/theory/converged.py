@@ -257,11 +257,41 @@ class _Operators:
             ))
 
     # ---------------------------------------------------------------- HCS
-    def _contractions(self, u):
+    @property
+    def hcs_dependent_rows(self) -> tuple[int, int]:
+        """Rows of the HCS system dropped in its square solve (:func:`_solve_consistent`):
+        the last weak-form row of each species (the tail B-spline's), which the others and
+        the normalization of phi_i imply (the B-splines sum to 1, and the collisions conserve
+        the number of each species: the sum of a species' rows vanishes)."""
+        K0, K1 = self.bases[0].size, self.bases[1].size
+        return (K0 - 1, K0 + K1 - 1)
+
+    def diffusion_dependent_rows(self, x) -> tuple[int, int]:
+        """Rows of the (B, C) system dropped in its square solve, one per family (the A
+        system drops the first of them): the last weak-form row (the tail B-spline's) of
+        the species with the larger m_i x_i, which the others and the constraint
+        j_1 = -j_2 imply (the collisions conserve the total momentum, in which the rows of
+        species i weigh in proportion to m_i x_i, so that at x_i = 0 only the other
+        species' rows are dependent). The first row would do in exact arithmetic, but the
+        square system without it is ill-conditioned (condition 1e10 against 2e5 at
+        x_1 = 1/2, m_1/m_2 = 2, elastic: residuals of 2e-7 instead of 1e-11)."""
+        m = self.geom.mass
+        K0, K1 = self.bases[0].size, self.bases[1].size
+        row = K0 - 1 if m[0] * x[0] >= m[1] * x[1] else K0 + K1 - 1
+        return (row, K0 + K1 + row)
+
+    def _contractions(self, u, x, F=None):
         """F_ij = T0_ij contracted with phi_i on its first slot, a (k, b) matrix per ordered
         pair: the residual is built from F_ij @ phi_j and the Jacobian's phi_j-blocks are
-        F_ij, so one linearization computes them once."""
-        return {(i, j): self.tables[i, j][0].first(u[i]) for i in (0, 1) for j in (0, 1)}
+        F_ij, so one linearization computes them once. Only the pairs with x_j != 0 (the
+        others enter with the factor x_j: a tracer's pairs are left out, exactly), and
+        those missing from ``F`` if given."""
+        F = {} if F is None else dict(F)
+        for i in (0, 1):
+            for j in (0, 1):
+                if x[j] and (i, j) not in F:
+                    F[i, j] = self.tables[i, j][0].first(u[i])
+        return F
 
     def _residual(self, F, u, zeta, x):
         m = self.geom.mass
@@ -269,7 +299,8 @@ class _Operators:
         for i in (0, 1):
             r = zeta * (self.one[i]["drift"] @ u[i])
             for j in (0, 1):
-                r = r - x[j] * (F[i, j] @ u[j])
+                if x[j]:
+                    r = r - x[j] * (F[i, j] @ u[j])
             out.append(r)
         cons = [self.one[0]["mass"] @ u[0] - 1.0, self.one[1]["mass"] @ u[1] - 1.0,
                 sum(x[i] * m[i] * (self.one[i]["energy"] @ u[i]) for i in (0, 1)) / self.d - 1.0]
@@ -277,7 +308,7 @@ class _Operators:
 
     def hcs_linearization(self, u, zeta, x):
         """(residual, Jacobian, F) at (u, zeta): F of :meth:`_contractions`."""
-        F = self._contractions(u)
+        F = self._contractions(u, x)
         K = [b.size for b in self.bases]
         J = np.zeros((K[0] + K[1] + 3, K[0] + K[1] + 1))
         off = (0, K[0])
@@ -286,8 +317,9 @@ class _Operators:
             J[rows, off[i]:off[i] + K[i]] += zeta * self.one[i]["drift"]
             J[rows, -1] = self.one[i]["drift"] @ u[i]
             for j in (0, 1):
-                J[rows, off[i]:off[i] + K[i]] -= x[j] * self.tables[i, j][0].second(u[j])
-                J[rows, off[j]:off[j] + K[j]] -= x[j] * F[i, j]
+                if x[j]:
+                    J[rows, off[i]:off[i] + K[i]] -= x[j] * self.tables[i, j][0].second(u[j])
+                    J[rows, off[j]:off[j] + K[j]] -= x[j] * F[i, j]
         r0 = K[0] + K[1]
         m = self.geom.mass
         J[r0, :K[0]] = self.one[0]["mass"]
@@ -306,7 +338,7 @@ class _Operators:
         R, J, F = self.hcs_linearization(u, zeta, x)
         while it < max_iter:
             it += 1
-            step = _solve_consistent(J, -R)
+            step = _solve_consistent(J, -R, self.hcs_dependent_rows, _size(u, zeta))
             u = (u[0] + step[:K0], u[1] + step[K0:-1])
             zeta = zeta + step[-1]
             change = max(abs(step[-1]) / zeta_unit,
@@ -328,25 +360,34 @@ class _Operators:
             J, F = kept[2], kept[3]
         else:
             _, J, F = self.hcs_linearization(u, zeta, x)
-        # the residual is linear in (x_1, x_2): its x_1-derivative is a difference
+        # the residual is linear in (x_1, x_2): its x_1-derivative is a difference (of
+        # every pair: the linearization left out those with x_j = 0)
+        F = self._contractions(u, (1.0, 1.0), F)
         dR = self._residual(F, u, zeta, (1.0, 0.0)) - self._residual(F, u, zeta, (0.0, 1.0))
-        dz = _solve_consistent(J, -dR)
+        dz = _solve_consistent(J, -dR, self.hcs_dependent_rows, _size(u, zeta))
         K0 = self.bases[0].size
         return (dz[:K0], dz[K0:-1]), float(dz[-1])
 
     # ---------------------------------------------------------------- diffusion
     def _collision_blocks(self, u, x, scaled):
         """L_i X_i + M_i X_j in the test rows of species i (for the scaled families B, C the
-        rows are divided by x_i and the unknowns are Y_i = X_i/x_i)."""
+        rows are divided by x_i and the unknowns are Y_i = X_i/x_i). Terms with a factor
+        x = 0 (a tracer) are left out, exactly."""
         blocks = {}
         for i in (0, 1):
             j = 1 - i
             t_ii, t_ij = self.tables[i, i], self.tables[i, j]
             # L_i X = -(x_i J_ii[phi_i, X] + x_i J_ii[X, phi_i] + x_j J_ij[X, phi_j]), (3.9)
-            blocks[i, i] = -(x[i] * t_ii[2].first(u[i]) + x[i] * t_ii[1].second(u[i])
-                             + x[j] * t_ij[1].second(u[j]))
+            terms = []
+            if x[i]:
+                terms += [x[i] * t_ii[2].first(u[i]), x[i] * t_ii[1].second(u[i])]
+            if x[j]:
+                terms.append(x[j] * t_ij[1].second(u[j]))
+            blocks[i, i] = -sum(terms[1:], terms[0])
             # M_i X_j = -x_i J_ij[phi_i, X_j], (3.10); scaled: X_j = x_j Y_j, row over x_i
-            blocks[i, j] = -(x[j] if scaled else x[i]) * t_ij[2].first(u[i])
+            factor = x[j] if scaled else x[i]
+            K = (self.bases[i].size, self.bases[j].size)
+            blocks[i, j] = -factor * t_ij[2].first(u[i]) if factor else np.zeros(K)
         return blocks
 
     def _cooling(self, i, e, zeta):
@@ -419,26 +460,67 @@ class _Operators:
         return M, y, a_system, gram
 
 
-def _solve_consistent(M, y):
-    """Least-squares solution of M z = y (more rows than unknowns: the constraints), by the
-    complete orthogonal factorization with column pivoting of LAPACK's gelsy. It is 2-5
-    times faster than the SVD (gelsd) of numpy.linalg.lstsq on these systems (a cached point
-    of benchmarks/converged.py spent a third of its time there); the solutions agree to
-    rounding (tests/theory/test_converged.py)."""
+def _solve_consistent(M, y, drop, size=0.0):
+    """Solution of a consistent system M z = y with more rows than unknowns (the
+    constraints): the square system without the rows ``drop`` (one per dependency of the
+    rows: a conservation law of the collisions), by LU (LAPACK gesv).
+
+    The dropped rows are checked. The conservation laws hold in the tables only to their
+    quadrature (momentum to 1e-7 relative, docs/converged.md) and up to what leaves the speed
+    range, so a dropped row is accepted when its residual is below :data:`_DEPENDENCY_TOLERANCE`
+    of |row| max(|z|, ``size``) + |y_k| (``size``: the magnitude of the terms behind y, e.g.
+    the iterate of a Newton step, whose right-hand side is a residual at rounding level near
+    the solution). Where it is not (a choice of rows that leaves the square system singular,
+    or a system that is not consistent), the least-squares solution of the whole system is
+    returned instead (LAPACK's gelsy, complete orthogonal factorization with column
+    pivoting). The square solve is 3-5 times faster than gelsy on these systems (a cached
+    point of benchmarks/converged.py spent a quarter of its time in gelsy); the two agree to
+    a few 1e-10 in the coefficients (tests/theory/test_converged.py)."""
+    keep = np.ones(M.shape[0], dtype=bool)
+    keep[list(drop)] = False
+    _, _, z, info = _gesv(M[keep], y[keep], overwrite_a=True, overwrite_b=False)
+    if info == 0 and np.all(np.isfinite(z)):
+        rest = M[~keep]
+        scale = (np.sqrt(np.einsum("ij,ij->i", rest, rest)) * max(np.max(np.abs(z)), size)
+                 + np.abs(y[~keep]))
+        if np.all(np.abs(rest @ z - y[~keep]) <= _DEPENDENCY_TOLERANCE * scale):
+            return z
     return scipy.linalg.lstsq(M, y, lapack_driver="gelsy", check_finite=False)[0]
 
 
-def _lstsq(M, y):
-    """Least-squares solution of a consistent system (rows normalized) and its relative
-    residual."""
+#: largest residual of a dropped row, relative (:func:`_solve_consistent`)
+_DEPENDENCY_TOLERANCE = 1e-6
+_gesv = scipy.linalg.lapack.get_lapack_funcs("gesv", dtype=np.float64)
+
+
+def _size(u, zeta) -> float:
+    """The magnitude of an HCS iterate (u_1, u_2, zeta)."""
+    return max(float(np.max(np.abs(u[0]))), float(np.max(np.abs(u[1]))), abs(float(zeta)))
+
+
+def _lstsq(M, y, drop):
+    """Solution of a consistent system (rows normalized; :func:`_solve_consistent`) and its
+    relative residual."""
     rs = np.linalg.norm(M, axis=1)
     rs[rs == 0] = 1.0
-    z = _solve_consistent(M / rs[:, None], y / rs)
+    z = _solve_consistent(M / rs[:, None], y / rs, drop)
     scale = max(float(np.max(np.abs(y / rs))), 1e-300)
     return z, float(np.max(np.abs((M @ z - y) / rs))) / scale
 
 
-def _stability(op_a, gram, zeta) -> tuple[bool, bool]:
+def _eigenvalues(a: np.ndarray, split: int) -> np.ndarray:
+    """Eigenvalues of the two-species matrix ``a`` (species 1's rows and columns first, ``split``
+    of them). Where one off-diagonal block is exactly zero (a tracer: its rows do not couple
+    to the other species, or the other species' rows not to it), the matrix is block
+    triangular and its eigenvalues are those of the two diagonal blocks, a quarter of the
+    work for equal blocks (the dense eigenvalue problem was a sixth of a cached point)."""
+    if not (np.any(a[:split, split:]) and np.any(a[split:, :split])):
+        return np.concatenate([np.linalg.eigvals(a[:split, :split]),
+                               np.linalg.eigvals(a[split:, split:])])
+    return np.linalg.eigvals(a)
+
+
+def _stability(op_a, gram, zeta, split) -> tuple[bool, bool]:
     """Stability of the A and of the (B, C) families from the eigenvalues a of gram^{-1} op_a.
 
     The (B, C) operator gram2^{-1} M needs no eigenvalues of its own. Its collision blocks
@@ -447,8 +529,9 @@ def _stability(op_a, gram, zeta) -> tuple[bool, bool]:
     (e_F - e_A) zeta gram, and the couplings are -zeta gram and (zeta/2) gram. So
     gram2^{-1} M = [[A - zeta, -zeta], [zeta/2, A + zeta/2]] in blocks that commute with
     A = gram^{-1} op_a, and its eigenvalues are the roots lambda of
-    (a - zeta - lambda)(a + zeta/2 - lambda) + zeta^2/2 = 0: lambda = a and a - zeta/2."""
-    ev = np.linalg.eigvals(np.linalg.solve(gram, op_a))
+    (a - zeta - lambda)(a + zeta/2 - lambda) + zeta^2/2 = 0: lambda = a and a - zeta/2.
+    ``split``: the size of species 1's basis (:func:`_eigenvalues`)."""
+    ev = _eigenvalues(np.linalg.solve(gram, op_a), split)
     return (_stable(ev, (-0.5 * zeta,)),
             _stable(np.concatenate([ev - 0.5 * zeta, ev]), (-0.5 * zeta, -zeta)))
 
@@ -559,7 +642,8 @@ def _judge_stability(p: ConvergedPoint,
         raise ValueError("this solve's stability was judged already")
     op_a, gram, zeta, x1 = p.stability_input
     p.stability_input = None
-    stable_a, stable_bc = verdict if verdict is not None else _stability(op_a, gram, zeta)
+    stable_a, stable_bc = (verdict if verdict is not None
+                           else _stability(op_a, gram, zeta, p.bases[0].size))
     if not stable_bc:
         p.flags |= FLAG_UNSTABLE
     if not stable_a:
@@ -602,10 +686,11 @@ def _solve_on_grid(geom, nu, gamma_m, zeta_m, cutoffs, level,
     du, dzeta = ops.hcs_x_derivative(u, zeta, x)
     M, y, a_system, gram = ops.diffusion_systems(u, du, zeta, dzeta, x)
     n = gram.shape[0]
-    z_bc, res_bc = _lstsq(M, y)
+    drop = ops.diffusion_dependent_rows(x)
+    z_bc, res_bc = _lstsq(M, y, drop)
     yb, yc = z_bc[:n], z_bc[n:]
     Ma, ya = a_system(yb, yc)
-    za, res_a = _lstsq(Ma, ya)
+    za, res_a = _lstsq(Ma, ya, drop[:1])
     x1, x2 = x
     K0 = bases[0].size
 
