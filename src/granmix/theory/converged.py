@@ -51,6 +51,7 @@ import os
 import warnings
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
+from functools import lru_cache
 
 import numpy as np
 import scipy.linalg
@@ -199,6 +200,27 @@ class _Table:
         return np.matmul(self.w * u, self.t).T
 
 
+@lru_cache(maxsize=32)
+def _unit_one_particle(d: int, c_max: float, intervals: int, outer: int) -> dict:
+    """The one-particle matrices of a basis at unit scale (read-only), kept for the next
+    basis of the same range and size; a basis of scale s has them times s^d (mass, drift)
+    or s^(d+2) (energy, gram1, vderiv1), as v = s c, dV = s^d dC and B_a'(v) = B_a'(c)/s."""
+    b = SpeedBasis(d, 1.0, c_max, intervals, outer)
+    v, wv = b.nodes
+    E, Ed = b.at_nodes
+    wV = sphere_area(d) * wv  # dV weights
+    out = dict(
+        mass=E.T @ wV,                                    # int B_a dV
+        energy=(v * v * wV) @ E,                          # int v^2 B_a dV
+        drift=-0.5 * (Ed * (v * wV)[:, None]).T @ E,      # -1/2 int v psi_k' B_a
+        gram1=(E * (v * v * wV / d)[:, None]).T @ E,      # (1/d) int v^2 psi_k B_a
+        vderiv1=(E * (v ** 3 * wV / d)[:, None]).T @ Ed,  # (1/d) int v^3 psi_k B_a'
+    )
+    for a in out.values():
+        a.flags.writeable = False
+    return out
+
+
 class _Operators:
     """Tables and one-particle matrices of one point (both species, all ordered pairs)."""
 
@@ -246,15 +268,13 @@ class _Operators:
         for b in bases:
             v, wv = b.nodes
             E, Ed = b.at_nodes
-            wV = sphere_area(d) * wv  # dV weights
+            unit = _unit_one_particle(d, float(b.c_max), b.intervals, b.outer)
+            s_d, s_d2 = b.scale ** d, b.scale ** (d + 2)
             self.one.append(dict(
-                v=v, wV=wV, E=E, Ed=Ed,
-                mass=E.T @ wV,                                    # int B_a dV
-                energy=(v * v * wV) @ E,                          # int v^2 B_a dV
-                drift=-0.5 * (Ed * (v * wV)[:, None]).T @ E,      # -1/2 int v psi_k' B_a
-                gram1=(E * (v * v * wV / d)[:, None]).T @ E,      # (1/d) int v^2 psi_k B_a
-                vderiv1=(E * (v ** 3 * wV / d)[:, None]).T @ Ed,  # (1/d) int v^3 psi_k B_a'
-            ))
+                v=v, wV=sphere_area(d) * wv, E=E, Ed=Ed,  # wV: the dV weights
+                mass=s_d * unit["mass"], energy=s_d2 * unit["energy"],
+                drift=s_d * unit["drift"], gram1=s_d2 * unit["gram1"],
+                vderiv1=s_d2 * unit["vderiv1"]))
 
     # ---------------------------------------------------------------- HCS
     @property
@@ -369,11 +389,12 @@ class _Operators:
         return (dz[:K0], dz[K0:-1]), float(dz[-1])
 
     # ---------------------------------------------------------------- diffusion
-    def _collision_blocks(self, u, x, scaled):
-        """L_i X_i + M_i X_j in the test rows of species i (for the scaled families B, C the
-        rows are divided by x_i and the unknowns are Y_i = X_i/x_i). Terms with a factor
-        x = 0 (a tracer) are left out, exactly."""
-        blocks = {}
+    def _collision_blocks(self, u, x):
+        """L_i X_i + M_i X_j in the test rows of species i: (diagonal blocks, off-diagonal
+        blocks of the unscaled family A, those of the scaled families B, C, whose rows are
+        divided by x_i and whose unknowns are Y_i = X_i/x_i; the diagonal blocks are the same
+        in both). Terms with a factor x = 0 (a tracer) are left out, exactly."""
+        diag, off_a, off_bc = {}, {}, {}
         for i in (0, 1):
             j = 1 - i
             t_ii, t_ij = self.tables[i, i], self.tables[i, j]
@@ -383,12 +404,13 @@ class _Operators:
                 terms += [x[i] * t_ii[2].first(u[i]), x[i] * t_ii[1].second(u[i])]
             if x[j]:
                 terms.append(x[j] * t_ij[1].second(u[j]))
-            blocks[i, i] = -sum(terms[1:], terms[0])
+            diag[i] = -sum(terms[1:], terms[0])
             # M_i X_j = -x_i J_ij[phi_i, X_j], (3.10); scaled: X_j = x_j Y_j, row over x_i
-            factor = x[j] if scaled else x[i]
-            K = (self.bases[i].size, self.bases[j].size)
-            blocks[i, j] = -factor * t_ij[2].first(u[i]) if factor else np.zeros(K)
-        return blocks
+            gain = t_ij[2].first(u[i]) if (x[i] or x[j]) else None
+            for out, factor in ((off_a, x[i]), (off_bc, x[j])):
+                out[i] = -factor * gain if factor else np.zeros((self.bases[i].size,
+                                                                 self.bases[j].size))
+        return diag, off_a, off_bc
 
     def _cooling(self, i, e, zeta):
         """e zeta X + (zeta/2)(V . d_V) X for X = V h: (zeta/d) int v^2 psi_k [(e + 1/2) h
@@ -417,15 +439,15 @@ class _Operators:
         def sl(f, i):
             return slice(f * n + off[i], f * n + off[i] + K[i])
 
-        blocks = self._collision_blocks(u, x, scaled=True)
+        diag, off_a, off_bc = self._collision_blocks(u, x)
         M = np.zeros((2 * n + 2, 2 * n))
         y = np.zeros(2 * n + 2)
         for f, fam in enumerate("BC"):
             for i in (0, 1):
                 j = 1 - i
                 r = sl(f, i)
-                M[r, sl(f, i)] += blocks[i, i] + self._cooling(i, d / 2 + _E[fam], zeta)
-                M[r, sl(f, j)] += blocks[i, j]
+                M[r, sl(f, i)] += diag[i] + self._cooling(i, d / 2 + _E[fam], zeta)
+                M[r, sl(f, j)] += off_bc[i]
                 G = one[i]["gram1"]
                 if fam == "B":  # + (T zeta/p) C on the right of (3.6); source (3.12)
                     M[r, sl(1, i)] += -zeta * G
@@ -436,14 +458,13 @@ class _Operators:
                 y[r] = project(i, src)
                 # j_1 = -j_2: sum_i m_i x_i int v^2 h_i dV = 0
                 M[2 * n + f, sl(f, i)] = x[i] * m[i] * one[i]["energy"]
-        blocks_a = self._collision_blocks(u, x, scaled=False)
         Ma = np.zeros((n + 1, n))
         ya = np.zeros(n + 1)
         for i in (0, 1):
             j = 1 - i
             r = sl(0, i)
-            Ma[r, sl(0, i)] += blocks_a[i, i] + self._cooling(i, d / 2 + _E["A"], zeta)
-            Ma[r, sl(0, j)] += blocks_a[i, j]
+            Ma[r, sl(0, i)] += diag[i] + self._cooling(i, d / 2 + _E["A"], zeta)
+            Ma[r, sl(0, j)] += off_a[i]
             ya[r] = project(i, -(sign[i] * phi_n[i] + x[i] * dxphi_n[i]))  # source (3.11)
             Ma[n, sl(0, i)] = m[i] * one[i]["energy"]
 
@@ -589,8 +610,13 @@ def solve_point(mixture: Mixture, level: int = DEFAULT_LEVEL) -> ConvergedPoint:
     # comparisons skip), so that it ends as a fully judged widening would.
     raw: list[ConvergedPoint] = []
 
+    # Each wider range starts Newton's method from the solve before it (fitted); its HCS
+    # then converges in 1-2 steps instead of 4-5. The square solves make the result
+    # independent of the start: 3e-12 relative against a start from the Maxwellian (with
+    # the least-squares steps of SOLVER_VERSION 2 it moved D* of the mu = 5 tracer by 3e-9).
     def unjudged(k, c):
-        p = _solve_on_grid(geom, nu, gamma_m, zeta_m, c, level, judge=False)
+        p = _solve_on_grid(geom, nu, gamma_m, zeta_m, c, level, judge=False,
+                           start=raw[-1] if raw else None)
         raw.append(dataclasses.replace(p))  # untouched copy: the widening sets fields of p
         return p
 
@@ -601,7 +627,9 @@ def solve_point(mixture: Mixture, level: int = DEFAULT_LEVEL) -> ConvergedPoint:
             p = raw[k]
             _judge_stability(p, verdicts.get(k))
             return p
-        return _solve_on_grid(geom, nu, gamma_m, zeta_m, c, level, judge=True)
+        p = _solve_on_grid(geom, nu, gamma_m, zeta_m, c, level, judge=True, start=raw[-1])
+        raw.append(p)  # only its HCS starts the next
+        return p
 
     p = _widen(unjudged, cutoffs)
     if not p.flags:
@@ -661,7 +689,7 @@ def _judge_stability(p: ConvergedPoint,
 
 
 def _solve_on_grid(geom, nu, gamma_m, zeta_m, cutoffs, level,
-                   judge: bool = True) -> ConvergedPoint:
+                   judge: bool = True, start: ConvergedPoint | None = None) -> ConvergedPoint:
     """One solve on the speed ranges ``cutoffs``, Newton's method started from the Maxwellian
     HCS on every range; ``judge``: its stability judged (:func:`_judge_stability`), else left
     for the caller. Starting a wider range from the narrower range's solution (fitted)
@@ -679,9 +707,14 @@ def _solve_on_grid(geom, nu, gamma_m, zeta_m, cutoffs, level,
                  f"{K[1]} B-splines)",
                  "each resolution level needs about 8 times the memory of the level below")
     ops = _Operators(geom, bases, level)
-    u0 = tuple(b.fit(lambda v, i=i: (m[i] / (2 * np.pi * gamma_m[i])) ** (d / 2)
-                     * np.exp(-m[i] * v * v / (2 * gamma_m[i]))) for i, b in enumerate(bases))
-    u, zeta, iters, res_hcs, ok = ops.solve_hcs(u0, zeta_m, x, nu)
+    if start is None:
+        u0 = tuple(b.fit(lambda v, i=i: (m[i] / (2 * np.pi * gamma_m[i])) ** (d / 2)
+                         * np.exp(-m[i] * v * v / (2 * gamma_m[i]))) for i, b in enumerate(bases))
+        zeta0 = zeta_m
+    else:
+        u0 = tuple(_refit(start.bases[i], start.phi[i], b) for i, b in enumerate(bases))
+        zeta0 = start.zeta
+    u, zeta, iters, res_hcs, ok = ops.solve_hcs(u0, zeta0, x, nu)
     flags = 0 if ok else FLAG_NOT_CONVERGED
     du, dzeta = ops.hcs_x_derivative(u, zeta, x)
     M, y, a_system, gram = ops.diffusion_systems(u, du, zeta, dzeta, x)
@@ -731,6 +764,21 @@ def _solve_on_grid(geom, nu, gamma_m, zeta_m, cutoffs, level,
     if judge:
         _judge_stability(p)
     return p
+
+
+def _refit(old: SpeedBasis, coef: np.ndarray, new: SpeedBasis) -> np.ndarray:
+    """The function of ``coef`` in the basis ``old`` fitted in ``new`` (L2, weight v^{d-1}),
+    zero beyond old's range. Where new extends old's knots (same spacing: the next speed
+    range), the values at new's nodes inside old's range are old's at its own nodes, so
+    nothing is evaluated anew."""
+    v_old, v_new = old.nodes[0], new.nodes[0]
+    if v_new.size >= v_old.size and np.allclose(v_new[:v_old.size], v_old, rtol=1e-12, atol=0):
+        values = np.zeros(v_new.size)
+        values[:v_old.size] = old.at_nodes[0] @ coef
+        E, w = new.at_nodes[0], new.nodes[1]
+        return np.linalg.solve(E.T @ (w[:, None] * E), E.T @ (w * values))
+    return new.fit(lambda v: old.design(np.minimum(v, old.v_max)) @ coef
+                   * (v <= old.v_max))
 
 
 def _hcs_of(points: list[ConvergedPoint], x1, shape, maxwellian) -> HomogeneousCoolingState:
