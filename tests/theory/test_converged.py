@@ -249,6 +249,7 @@ def test_square_solves_agree_with_least_squares_and_fall_back_where_rows_are_not
 @pytest.mark.parametrize("args", [
     (3, 0.5, 1.0, 2.0, 0.7, 0.7, 0.7),
     (3, 0.5, 2.0, 1.0, 1.0, 1.0, 1.0),  # elastic: the momentum mode at zero
+    (3, 0.0, 1.0, 1.0, 0.5, 0.5, 0.5),  # self-diffusion: the tracer's blocks solved apart
 ])
 def test_the_square_solves_give_the_least_squares_results(args, monkeypatch):
     """The point solved with every consistent system solved by least squares (gelsy, as
@@ -259,7 +260,7 @@ def test_the_square_solves_give_the_least_squares_results(args, monkeypatch):
 
     m = Mixture(*args)
     fast = C.solve_point(m)
-    monkeypatch.setattr(C, "_solve_consistent", lambda M, y, drop, size=0.0: scipy.linalg.lstsq(
+    monkeypatch.setattr(C, "_solve_consistent", lambda M, y, *_, **__: scipy.linalg.lstsq(
         M, y, lapack_driver="gelsy", check_finite=False)[0])
     slow = C.solve_point(m)
     for f in ("D_star", "D_p_star", "D_prime_star", "thermal_diffusion_factor", "zeta"):
@@ -269,3 +270,26 @@ def test_the_square_solves_give_the_least_squares_results(args, monkeypatch):
         assert fast.a2[i] == pytest.approx(slow.a2[i], rel=1e-8, abs=1e-12)
     assert fast.cutoff == slow.cutoff and fast.flags == slow.flags
     assert fast.diffusion_residual < 1e-10
+
+
+def test_a_block_triangular_square_system_is_solved_by_its_blocks():
+    """converged._square_solve with a block whose rows involve only its columns: two LU
+    solves, the same solution as one LU of the whole; a block that is not closed (one
+    nonzero entry) is solved whole."""
+    from granmix.theory.converged import _square_solve
+
+    rng = np.random.default_rng(5)
+    n, k = 12, 5
+    A = rng.normal(size=(n, n)) + 4 * np.eye(n)
+    rows = np.zeros(n, dtype=bool)
+    rows[[1, 3, 4, 8, 10]] = True
+    cols = np.zeros(n, dtype=bool)
+    cols[[0, 2, 5, 6, 11]] = True
+    A[np.ix_(rows, ~cols)] = 0.0
+    b = rng.normal(size=n)
+    z, info = _square_solve(A.copy(), b, (rows, cols))
+    assert info == 0 and rows.sum() == k
+    np.testing.assert_allclose(z, np.linalg.solve(A, b), rtol=1e-12, atol=1e-13)
+    A[1, 3] = 1e-3  # no longer closed: the whole system
+    z, info = _square_solve(A.copy(), b, (rows, cols))
+    np.testing.assert_allclose(A @ z, b, rtol=0, atol=1e-12)

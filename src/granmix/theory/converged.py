@@ -300,6 +300,31 @@ class _Operators:
         row = K0 - 1 if m[0] * x[0] >= m[1] * x[1] else K0 + K1 - 1
         return (row, K0 + K1 + row)
 
+    def tracer_blocks(self, x, system: str):
+        """(row mask, column mask) of a block of equations that involves only its own
+        unknowns where one species is a tracer (x_i = 0), to be solved first
+        (:func:`_square_solve`), or None for a mixture. ``system``:
+
+        - "hcs" (rows: the weak forms of both species, the two normalizations, the energy;
+          columns: phi_1, phi_2, zeta) and "bc" (the two families, then their constraint
+          rows): the other species' rows and unknowns, as the tracer's unknowns enter its
+          rows with the factor x_i;
+        - "a" (one family and its constraint row): the tracer's rows and unknowns, as the
+          other species enters them with the factor x_i (M_i X_j = -x_i J_ij[phi_i, X_j])."""
+        if x[0] and x[1]:
+            return None
+        h = 0 if x[0] else 1  # the other species: the host
+        K = (self.bases[0].size, self.bases[1].size)
+        n = K[0] + K[1]
+        host = np.zeros(n, dtype=bool)
+        host[(0, K[0])[h]:(0, K[0])[h] + K[h]] = True
+        if system == "hcs":
+            rows = np.concatenate([host, [h == 0, h == 1, True]])
+            return rows, np.concatenate([host, [True]])
+        if system == "bc":
+            return np.concatenate([host, host, [True, True]]), np.concatenate([host, host])
+        return np.concatenate([~host, [False]]), ~host
+
     def _contractions(self, u, x, F=None):
         """F_ij = T0_ij contracted with phi_i on its first slot, a (k, b) matrix per ordered
         pair: the residual is built from F_ij @ phi_j and the Jacobian's phi_j-blocks are
@@ -356,9 +381,10 @@ class _Operators:
         converged = False
         it = 0
         R, J, F = self.hcs_linearization(u, zeta, x)
+        blocks = self.tracer_blocks(x, "hcs")
         while it < max_iter:
             it += 1
-            step = _solve_consistent(J, -R, self.hcs_dependent_rows, _size(u, zeta))
+            step = _solve_consistent(J, -R, self.hcs_dependent_rows, _size(u, zeta), blocks)
             u = (u[0] + step[:K0], u[1] + step[K0:-1])
             zeta = zeta + step[-1]
             change = max(abs(step[-1]) / zeta_unit,
@@ -384,7 +410,8 @@ class _Operators:
         # every pair: the linearization left out those with x_j = 0)
         F = self._contractions(u, (1.0, 1.0), F)
         dR = self._residual(F, u, zeta, (1.0, 0.0)) - self._residual(F, u, zeta, (0.0, 1.0))
-        dz = _solve_consistent(J, -dR, self.hcs_dependent_rows, _size(u, zeta))
+        dz = _solve_consistent(J, -dR, self.hcs_dependent_rows, _size(u, zeta),
+                               self.tracer_blocks(x, "hcs"))
         K0 = self.bases[0].size
         return (dz[:K0], dz[K0:-1]), float(dz[-1])
 
@@ -481,7 +508,7 @@ class _Operators:
         return M, y, a_system, gram
 
 
-def _solve_consistent(M, y, drop, size=0.0):
+def _solve_consistent(M, y, drop, size=0.0, first=None):
     """Solution of a consistent system M z = y with more rows than unknowns (the
     constraints): the square system without the rows ``drop`` (one per dependency of the
     rows: a conservation law of the collisions), by LU (LAPACK gesv).
@@ -496,10 +523,12 @@ def _solve_consistent(M, y, drop, size=0.0):
     returned instead (LAPACK's gelsy, complete orthogonal factorization with column
     pivoting). The square solve is 3-5 times faster than gelsy on these systems (a cached
     point of benchmarks/converged.py spent a quarter of its time in gelsy); the two agree to
-    a few 1e-10 in the coefficients (tests/theory/test_converged.py)."""
+    a few 1e-10 in the coefficients (tests/theory/test_converged.py). ``first``: (row mask,
+    column mask) of a block that may be solved first (:func:`_square_solve`)."""
     keep = np.ones(M.shape[0], dtype=bool)
     keep[list(drop)] = False
-    _, _, z, info = _gesv(M[keep], y[keep], overwrite_a=True, overwrite_b=False)
+    z, info = _square_solve(M[keep], y[keep], None if first is None
+                            else (first[0][keep], first[1]))
     if info == 0 and np.all(np.isfinite(z)):
         rest = M[~keep]
         scale = (np.sqrt(np.einsum("ij,ij->i", rest, rest)) * max(np.max(np.abs(z)), size)
@@ -507,6 +536,27 @@ def _solve_consistent(M, y, drop, size=0.0):
         if np.all(np.abs(rest @ z - y[~keep]) <= _DEPENDENCY_TOLERANCE * scale):
             return z
     return scipy.linalg.lstsq(M, y, lapack_driver="gelsy", check_finite=False)[0]
+
+
+def _square_solve(A, b, first=None) -> tuple[np.ndarray, int]:
+    """(z, LAPACK info) of the square system A z = b by LU. ``first`` = (row mask, column
+    mask): where the rows of the mask involve only the columns of the mask (exactly zero
+    elsewhere: a tracer's unknowns enter none of the other species' equations), those rows
+    are solved first for those columns and the rest after, two LU factorizations of the
+    halves, a quarter of the work of one of the whole for equal halves."""
+    if first is not None:
+        rows, cols = first
+        if rows.sum() == cols.sum() and not np.any(A[np.ix_(rows, ~cols)]):
+            z = np.empty(A.shape[1])
+            _, _, z1, info = _gesv(A[np.ix_(rows, cols)], b[rows], overwrite_a=True)
+            if info != 0:
+                return z, info
+            rest = b[~rows] - A[np.ix_(~rows, cols)] @ z1
+            _, _, z2, info = _gesv(A[np.ix_(~rows, ~cols)], rest, overwrite_a=True)
+            z[cols], z[~cols] = z1, z2
+            return z, info
+    _, _, z, info = _gesv(A, b, overwrite_a=True, overwrite_b=False)
+    return z, info
 
 
 #: largest residual of a dropped row, relative (:func:`_solve_consistent`)
@@ -519,12 +569,12 @@ def _size(u, zeta) -> float:
     return max(float(np.max(np.abs(u[0]))), float(np.max(np.abs(u[1]))), abs(float(zeta)))
 
 
-def _lstsq(M, y, drop):
+def _lstsq(M, y, drop, first=None):
     """Solution of a consistent system (rows normalized; :func:`_solve_consistent`) and its
     relative residual."""
     rs = np.linalg.norm(M, axis=1)
     rs[rs == 0] = 1.0
-    z = _solve_consistent(M / rs[:, None], y / rs, drop)
+    z = _solve_consistent(M / rs[:, None], y / rs, drop, first=first)
     scale = max(float(np.max(np.abs(y / rs))), 1e-300)
     return z, float(np.max(np.abs((M @ z - y) / rs))) / scale
 
@@ -720,10 +770,10 @@ def _solve_on_grid(geom, nu, gamma_m, zeta_m, cutoffs, level,
     M, y, a_system, gram = ops.diffusion_systems(u, du, zeta, dzeta, x)
     n = gram.shape[0]
     drop = ops.diffusion_dependent_rows(x)
-    z_bc, res_bc = _lstsq(M, y, drop)
+    z_bc, res_bc = _lstsq(M, y, drop, ops.tracer_blocks(x, "bc"))
     yb, yc = z_bc[:n], z_bc[n:]
     Ma, ya = a_system(yb, yc)
-    za, res_a = _lstsq(Ma, ya, drop[:1])
+    za, res_a = _lstsq(Ma, ya, drop[:1], ops.tracer_blocks(x, "a"))
     x1, x2 = x
     K0 = bases[0].size
 
