@@ -293,3 +293,55 @@ def test_a_block_triangular_square_system_is_solved_by_its_blocks():
     A[1, 3] = 1e-3  # no longer closed: the whole system
     z, info = _square_solve(A.copy(), b, (rows, cols))
     np.testing.assert_allclose(A @ z, b, rtol=0, atol=1e-12)
+
+
+def test_a_wider_range_started_from_the_narrower_solve_gives_the_maxwellian_start_result():
+    """solve_point starts Newton's method on each wider range from the solve before it
+    (converged._refit); with the square solves the result does not depend on the start."""
+    from granmix.quadrature.brackets import nu_0, pair_geometry
+    from granmix.theory import converged as C
+    from granmix.theory.hcs import homogeneous_cooling_state
+
+    m = Mixture(3, 0.2, 4.0, 1.0, 0.5, 0.5, 0.5)
+    h = homogeneous_cooling_state(m)
+    geom = pair_geometry(m, float(h.temperature_ratio))
+    nu = nu_0(geom)
+    zeta_m = float(h.zeta_star) * nu
+    narrow = C._solve_on_grid(geom, nu, geom.temperature, zeta_m, [6.5, 6.5], 0)
+    cold = C._solve_on_grid(geom, nu, geom.temperature, zeta_m, [9.75, 9.75], 0)
+    warm = C._solve_on_grid(geom, nu, geom.temperature, zeta_m, [9.75, 9.75], 0, start=narrow)
+    assert warm.hcs_iterations < cold.hcs_iterations
+    for f in ("D_star", "D_p_star", "D_prime_star", "thermal_diffusion_factor", "zeta"):
+        assert getattr(warm, f) == pytest.approx(getattr(cold, f), rel=1e-10), f
+    for i in (0, 1):
+        np.testing.assert_allclose(warm.phi[i], cold.phi[i], rtol=0,
+                                   atol=1e-11 * np.max(np.abs(cold.phi[i])))
+        assert warm.a2[i] == pytest.approx(cold.a2[i], rel=1e-9)
+
+
+def test_one_particle_matrices_from_the_unit_scale_grid_equal_the_direct_ones():
+    """The one-particle matrices of a basis of scale s are those of the same grid at unit
+    scale times s^d or s^(d+2) (converged._unit_one_particle): equal to the direct
+    quadrature to rounding."""
+    from granmix.quadrature.engine import sphere_area
+    from granmix.quadrature.speed_grid import SpeedBasis
+    from granmix.theory import converged as C
+
+    for d, scale in ((2, 0.37), (3, 1.9)):
+        b = SpeedBasis(d, scale, 9.75, 39, 4)
+        unit = C._unit_one_particle(d, 9.75, 39, 4)
+        v, wv = b.nodes
+        E, Ed = b.at_nodes
+        wV = sphere_area(d) * wv
+        direct = dict(mass=E.T @ wV, energy=(v * v * wV) @ E,
+                      drift=-0.5 * (Ed * (v * wV)[:, None]).T @ E,
+                      gram1=(E * (v * v * wV / d)[:, None]).T @ E,
+                      vderiv1=(E * (v ** 3 * wV / d)[:, None]).T @ Ed)
+        power = dict(mass=d, energy=d + 2, drift=d, gram1=d + 2, vderiv1=d + 2)
+        for k, a in direct.items():
+            np.testing.assert_allclose(scale ** power[k] * unit[k], a, rtol=0,
+                                       atol=1e-12 * np.max(np.abs(a)))
+        f = np.exp(-(v / scale) ** 2)  # fit_values: the cached unit-scale Cholesky factor
+        gram = E.T @ (wv[:, None] * E)
+        np.testing.assert_allclose(b.fit_values(f), np.linalg.solve(gram, E.T @ (wv * f)),
+                                   rtol=1e-10, atol=1e-13)

@@ -33,6 +33,7 @@ from math import pi
 
 import numpy as np
 from scipy.interpolate import BSpline
+from scipy.linalg import cho_factor, cho_solve
 
 from . import _speed_kernels
 from .engine import sphere_area
@@ -179,10 +180,16 @@ class SpeedBasis:
 
     def fit(self, function) -> np.ndarray:
         """B-spline coefficients of the L2 projection (weight v^{d-1}) of ``function(v)``."""
-        v, w = self.nodes
-        E = self.at_nodes[0]
-        gram = E.T @ (w[:, None] * E)
-        return np.linalg.solve(gram, E.T @ (w * function(v)))
+        return self.fit_values(function(self.nodes[0]))
+
+    def fit_values(self, values: np.ndarray) -> np.ndarray:
+        """B-spline coefficients of the L2 projection (weight v^{d-1}) of the function with
+        ``values`` at the outer nodes. The Gram matrix int B_a B_b v^{d-1} dv is scale^d times
+        that of the grid at unit scale, whose Cholesky factor is computed once per range and
+        size (:func:`_unit_fit_factor`)."""
+        E, w = self.at_nodes[0], self.nodes[1]
+        factor = _unit_fit_factor(self.dimension, float(self.c_max), self.intervals, self.outer)
+        return cho_solve(factor, E.T @ (w * values)) / self.scale ** self.dimension
 
 
 @cache
@@ -220,6 +227,14 @@ def _unit_values_at_nodes(dimension: int, c_max: float, intervals: int,
     are kept, 2 x 0.8 MB each at the largest range of level 0)."""
     b = SpeedBasis(dimension, 1.0, c_max, intervals, outer)
     return _values_at_nodes(b.nodes[0], b.knots)
+
+
+@lru_cache(maxsize=32)
+def _unit_fit_factor(dimension: int, c_max: float, intervals: int, outer: int):
+    """Cholesky factor of the L2 Gram matrix (weight v^{d-1}) of the grid at unit scale."""
+    b = SpeedBasis(dimension, 1.0, c_max, intervals, outer)
+    E, w = b.at_nodes[0], b.nodes[1]
+    return cho_factor(E.T @ (w[:, None] * E))
 
 
 @dataclass(frozen=True)

@@ -140,6 +140,9 @@ class ConvergedPoint:
     diffusion_residual: float
     cutoff_change: float
     cutoff: tuple[float, float]
+    #: T_1/T_2 of the Maxwellian HCS (eqs. b12-b13), which places the grids and starts
+    #: Newton's method
+    maxwellian_temperature_ratio: float = np.nan
     #: (A operator without its constraint row, Gram matrix, zeta, x_1) of a solve whose
     #: stability is not yet judged (:func:`_judge_stability`); None once it is
     stability_input: tuple | None = field(default=None, repr=False, compare=False)
@@ -545,16 +548,19 @@ def _square_solve(A, b, first=None) -> tuple[np.ndarray, int]:
     are solved first for those columns and the rest after, two LU factorizations of the
     halves, a quarter of the work of one of the whole for equal halves."""
     if first is not None:
-        rows, cols = first
-        if rows.sum() == cols.sum() and not np.any(A[np.ix_(rows, ~cols)]):
-            z = np.empty(A.shape[1])
-            _, _, z1, info = _gesv(A[np.ix_(rows, cols)], b[rows], overwrite_a=True)
-            if info != 0:
+        r1, r2 = np.flatnonzero(first[0]), np.flatnonzero(~first[0])
+        c1, c2 = np.flatnonzero(first[1]), np.flatnonzero(~first[1])
+        k = r1.size
+        if k == c1.size:
+            P = A[np.ix_(np.concatenate([r1, r2]), np.concatenate([c1, c2]))]  # blocks first
+            if not np.any(P[:k, k:]):
+                z = np.empty(A.shape[1])
+                _, _, z1, info = _gesv(P[:k, :k], b[r1], overwrite_a=True)
+                if info != 0:
+                    return z, info
+                _, _, z2, info = _gesv(P[k:, k:], b[r2] - P[k:, :k] @ z1, overwrite_a=True)
+                z[c1], z[c2] = z1, z2
                 return z, info
-            rest = b[~rows] - A[np.ix_(~rows, cols)] @ z1
-            _, _, z2, info = _gesv(A[np.ix_(~rows, ~cols)], rest, overwrite_a=True)
-            z[cols], z[~cols] = z1, z2
-            return z, info
     _, _, z, info = _gesv(A, b, overwrite_a=True, overwrite_b=False)
     return z, info
 
@@ -602,7 +608,10 @@ def _stability(op_a, gram, zeta, split) -> tuple[bool, bool]:
     A = gram^{-1} op_a, and its eigenvalues are the roots lambda of
     (a - zeta - lambda)(a + zeta/2 - lambda) + zeta^2/2 = 0: lambda = a and a - zeta/2.
     ``split``: the size of species 1's basis (:func:`_eigenvalues`)."""
-    ev = _eigenvalues(np.linalg.solve(gram, op_a), split)
+    # gram is block diagonal (one Gram matrix per species)
+    a = np.concatenate([np.linalg.solve(gram[:split, :split], op_a[:split]),
+                        np.linalg.solve(gram[split:, split:], op_a[split:])])
+    ev = _eigenvalues(a, split)
     return (_stable(ev, (-0.5 * zeta,)),
             _stable(np.concatenate([ev - 0.5 * zeta, ev]), (-0.5 * zeta, -zeta)))
 
@@ -660,10 +669,8 @@ def solve_point(mixture: Mixture, level: int = DEFAULT_LEVEL) -> ConvergedPoint:
     # comparisons skip), so that it ends as a fully judged widening would.
     raw: list[ConvergedPoint] = []
 
-    # Each wider range starts Newton's method from the solve before it (fitted); its HCS
-    # then converges in 1-2 steps instead of 4-5. The square solves make the result
-    # independent of the start: 3e-12 relative against a start from the Maxwellian (with
-    # the least-squares steps of SOLVER_VERSION 2 it moved D* of the mu = 5 tracer by 3e-9).
+    # Each wider range starts Newton's method from the solve before it (fitted): its HCS
+    # then converges in 1-2 steps instead of 4-5 (_solve_on_grid).
     def unjudged(k, c):
         p = _solve_on_grid(geom, nu, gamma_m, zeta_m, c, level, judge=False,
                            start=raw[-1] if raw else None)
@@ -686,6 +693,7 @@ def solve_point(mixture: Mixture, level: int = DEFAULT_LEVEL) -> ConvergedPoint:
         verdicts[len(raw) - 1] = _judge_stability(p)
     if p.flags:
         p = _widen(judged, cutoffs)
+    p.maxwellian_temperature_ratio = float(h_m.temperature_ratio)
     return p
 
 
@@ -740,13 +748,13 @@ def _judge_stability(p: ConvergedPoint,
 
 def _solve_on_grid(geom, nu, gamma_m, zeta_m, cutoffs, level,
                    judge: bool = True, start: ConvergedPoint | None = None) -> ConvergedPoint:
-    """One solve on the speed ranges ``cutoffs``, Newton's method started from the Maxwellian
-    HCS on every range; ``judge``: its stability judged (:func:`_judge_stability`), else left
-    for the caller. Starting a wider range from the narrower range's solution (fitted)
-    was measured and left out: it saves 2-5 ms of a cached point (2 Newton steps), but D* of
-    the mu = 5 tracer of Fig. 3 then moves by 2-3e-9 relative, beyond the 4-6e-10 that
-    rounding-level changes of the tables give (presumably coefficients that Newton's lstsq
-    steps hardly move keep their starting values)."""
+    """One solve on the speed ranges ``cutoffs``. Newton's method starts from ``start`` (the
+    solve of the narrower ranges, fitted: :func:`_refit`) or, without it, from the
+    Maxwellian HCS; with square steps (:func:`_solve_consistent`) the solution does not
+    depend on the start beyond rounding (3e-12 relative on 14 points; with the least-squares
+    steps of SOLVER_VERSION 2 it moved D* of the mu = 5 tracer of Fig. 3 by 2-3e-9,
+    presumably through coefficients that minimum-norm steps hardly move). ``judge``: its
+    stability judged (:func:`_judge_stability`), else left for the caller."""
     d = geom.dimension
     x, m = geom.x, geom.mass
     bases = _bases(geom, gamma_m, cutoffs, level)
@@ -825,8 +833,7 @@ def _refit(old: SpeedBasis, coef: np.ndarray, new: SpeedBasis) -> np.ndarray:
     if v_new.size >= v_old.size and np.allclose(v_new[:v_old.size], v_old, rtol=1e-12, atol=0):
         values = np.zeros(v_new.size)
         values[:v_old.size] = old.at_nodes[0] @ coef
-        E, w = new.at_nodes[0], new.nodes[1]
-        return np.linalg.solve(E.T @ (w[:, None] * E), E.T @ (w * values))
+        return new.fit_values(values)
     return new.fit(lambda v: old.design(np.minimum(v, old.v_max)) @ coef
                    * (v <= old.v_max))
 
@@ -880,7 +887,8 @@ def converged_solution(mixture: Mixture, level: int = DEFAULT_LEVEL, *,
     flags = np.array([p.flags for p in points], dtype=np.int64).reshape(shape)
     out = {k: np.array([getattr(p, k) for p in points], dtype=float).reshape(shape)
            for k in ("D_star", "D_p_star", "D_prime_star", "thermal_diffusion_factor")}
-    maxwellian = homogeneous_cooling_state(mixture).temperature_ratio
+    # the Maxwellian HCS of every point, as solve_point found it
+    maxwellian = np.array([p.maxwellian_temperature_ratio for p in points]).reshape(shape)
     hcs = _hcs_of(points, np.broadcast_to(mixture.x_1, shape), shape, maxwellian)
     if np.any(flags):
         warnings.warn(f"{int(np.count_nonzero(flags))} point(s) flagged in the converged "
