@@ -10,8 +10,9 @@ For each point (the figures' mixtures), in one run:
 - ``share``: the share of the cold time (wall) spent building the solves' operators, i.e.
   waiting for the table passes (the one-particle matrices built there take milliseconds);
 - ``cached``: the same point solved again, every table now in the cache (no kernel call;
-  the best of 3, the machine being shared), and ``CPU``: its CPU time (process time, best
-  of 3; this part runs on one thread), the measure of "one core" on a shared machine;
+  the best of 10, the machine being shared: on the 2-core VM the best of 3 was once 23 ms
+  where the best of 10 of the same run was 16 ms), and ``CPU``: its CPU time (process time,
+  best of 10; this part runs on one thread), the measure of "one core" on a shared machine;
 - ``solves`` and ``K max``: speed ranges tried and the largest basis;
 - ``order 4``: ``diffusion_coefficients(mix, order=4)``, and the ratios cold / order 4 and
   cached / order 4.
@@ -23,12 +24,12 @@ Issue 13 sets the goal of <= 20 ms per point on one core with cached tables. BLA
 to one thread here (``OPENBLAS_NUM_THREADS`` etc. = 1 unless set): on a loaded machine its
 threads make the small dense solves 10-100 times slower.
 
-Measured on the shared 2-core VM at SOLVER_VERSION 2 (docs/converged.md, section Speed, has
-the output): with cached tables most points take 19-31 ms of CPU, the mu = 5 tracer (the
-widest speed ranges) 54 ms, so the goal is not met. A new point takes 0.9-15 s, 94-99 % of it
-waiting for the table kernel. The cache repeats only exactly equal tables (like-species
-tables at the same alpha_ii and speed range, self-diffusion), so a phase diagram of new
-points is still far from the goal.
+Measured on the 2-core VM (docs/converged.md, section Speed, has the output): with cached
+tables the points take 11-17 ms of CPU, the mu = 5 tracer (three speed ranges, K up to 74,
+and an unstable (B, C) family, so three eigenvalue problems) 26-33 ms. A new point takes
+0.7-6 s, 96-100 % of it waiting for the table kernel. The cache repeats only exactly equal
+tables (like-species tables at the same alpha_ii and speed range, self-diffusion), so a
+phase diagram of new points is still far from the goal.
 
     python benchmarks/converged.py
 """
@@ -121,9 +122,9 @@ def main() -> None:
         share = spent["tables_wall"] / t_cold
         solves = spent["solves"]
         t_cached = min(run(lambda m=mix: diffusion_coefficients(m, order="converged"))[0]
-                       for _ in range(3))
+                       for _ in range(10))
         cpu_cached = min(run(lambda m=mix: diffusion_coefficients(m, order="converged"),
-                             time.process_time)[0] for _ in range(3))
+                             time.process_time)[0] for _ in range(10))
         assert spent["calls"] == calls  # nothing computed again
         t_n4, _ = run(lambda m=mix: diffusion_coefficients(m, order=4))
         print(f"{label:34s} {t_cold:5.2f}s {kernel:5.2f}s {share:5.0%} {t_cached * 1e3:5.1f}ms "
@@ -136,7 +137,7 @@ def main() -> None:
         spent.update(kernel=0.0)
         t, p = run(lambda m=mix: solve_point(m))
         after = speed_grid.table_cache_info()
-        t_again = min(run(lambda m=mix: solve_point(m))[0] for _ in range(3))
+        t_again = min(run(lambda m=mix: solve_point(m))[0] for _ in range(10))
         print(f"  x1={float(mix.x_1):.1f}: {t:5.2f}s (kernel {spent['kernel']:5.2f}s), "
               f"table sets from the cache {after['hits'] - before['hits']}, computed "
               f"{after['misses'] - before['misses']}; again (solve_point) {t_again * 1e3:.1f}ms; "

@@ -233,7 +233,7 @@ def test_square_solves_agree_with_least_squares_and_fall_back_where_rows_are_not
     mass = (float(m.mass_ratio) / (1 + float(m.mass_ratio)), 1 / (1 + float(m.mass_ratio)))
     last = (split - 1, n - 1)  # the last (tail) row of each species
     row = last[0] if mass[0] * x1 >= mass[1] * (1 - x1) else last[1]
-    z = C._solve_consistent(Mn, yn, (row, n + row))
+    z = C._solve_consistent(Mn, yn, C._SquarePlan(Mn.shape, (row, n + row)))
     assert calls == []  # the square solve was accepted
     # on this short range (6.5 thermal speeds, for speed) the rows are dependent only to
     # 1e-8..1e-6 (momentum carried beyond the range): the two differ by as much; on the
@@ -241,7 +241,7 @@ def test_square_solves_agree_with_least_squares_and_fall_back_where_rows_are_not
     assert np.max(np.abs(z - reference)) < 1e-4 * np.max(np.abs(reference))
     if x1 in (0.0, 1.0):  # the other species' rows: the check refuses, least squares answers
         other = last[1] if row == last[0] else last[0]
-        z = C._solve_consistent(Mn, yn, (other, n + other))
+        z = C._solve_consistent(Mn, yn, C._SquarePlan(Mn.shape, (other, n + other)))
         assert calls == [1]
         np.testing.assert_array_equal(z, reference)
 
@@ -273,26 +273,30 @@ def test_the_square_solves_give_the_least_squares_results(args, monkeypatch):
 
 
 def test_a_block_triangular_square_system_is_solved_by_its_blocks():
-    """converged._square_solve with a block whose rows involve only its columns: two LU
+    """converged._SquarePlan with a block whose rows involve only its columns: two LU
     solves, the same solution as one LU of the whole; a block that is not closed (one
-    nonzero entry) is solved whole."""
-    from granmix.theory.converged import _square_solve
+    nonzero entry) is solved whole; the dropped rows are left out."""
+    from granmix.theory.converged import _SquarePlan
 
     rng = np.random.default_rng(5)
     n, k = 12, 5
     A = rng.normal(size=(n, n)) + 4 * np.eye(n)
-    rows = np.zeros(n, dtype=bool)
+    rows = np.zeros(n + 1, dtype=bool)  # one more row, dropped
     rows[[1, 3, 4, 8, 10]] = True
     cols = np.zeros(n, dtype=bool)
     cols[[0, 2, 5, 6, 11]] = True
-    A[np.ix_(rows, ~cols)] = 0.0
+    A[np.ix_(rows[:n], ~cols)] = 0.0
+    M = np.vstack([A, rng.normal(size=(1, n))])
     b = rng.normal(size=n)
-    z, info = _square_solve(A.copy(), b, (rows, cols))
-    assert info == 0 and rows.sum() == k
+    y = np.concatenate([b, [7.0]])
+    plan = _SquarePlan(M.shape, (n,), (rows, cols))
+    assert plan.k == k
+    z, info = plan.solve(M, y)
+    assert info == 0
     np.testing.assert_allclose(z, np.linalg.solve(A, b), rtol=1e-12, atol=1e-13)
-    A[1, 3] = 1e-3  # no longer closed: the whole system
-    z, info = _square_solve(A.copy(), b, (rows, cols))
-    np.testing.assert_allclose(A @ z, b, rtol=0, atol=1e-12)
+    M[1, 3] = 1e-3  # no longer closed: the whole system
+    z, info = plan.solve(M, y)
+    np.testing.assert_allclose(M[:n] @ z, b, rtol=0, atol=1e-12)
 
 
 def test_a_wider_range_started_from_the_narrower_solve_gives_the_maxwellian_start_result():

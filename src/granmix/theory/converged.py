@@ -267,6 +267,7 @@ class _Operators:
                     w0, w1 = table_factors(bases[i].scale, d, w)
                     self.tables[a, b] = (_Table(t.t0, w0), _Table(t.t1a, w1),
                                          _Table(t.t1b, w1))
+        self._hcs_plan: _SquarePlan | None = None
         self.one = []
         for b in bases:
             v, wv = b.nodes
@@ -303,10 +304,19 @@ class _Operators:
         row = K0 - 1 if m[0] * x[0] >= m[1] * x[1] else K0 + K1 - 1
         return (row, K0 + K1 + row)
 
+    def hcs_plan(self, x) -> _SquarePlan:
+        """The square solve of the HCS system (kept: Newton's steps and the x_1-derivative
+        share it)."""
+        if self._hcs_plan is None:
+            n = self.bases[0].size + self.bases[1].size
+            self._hcs_plan = _SquarePlan((n + 3, n + 1), self.hcs_dependent_rows,
+                                         self.tracer_blocks(x, "hcs"))
+        return self._hcs_plan
+
     def tracer_blocks(self, x, system: str):
         """(row mask, column mask) of a block of equations that involves only its own
         unknowns where one species is a tracer (x_i = 0), to be solved first
-        (:func:`_square_solve`), or None for a mixture. ``system``:
+        (:class:`_SquarePlan`), or None for a mixture. ``system``:
 
         - "hcs" (rows: the weak forms of both species, the two normalizations, the energy;
           columns: phi_1, phi_2, zeta) and "bc" (the two families, then their constraint
@@ -377,27 +387,31 @@ class _Operators:
         return self._residual(F, u, zeta, x), J, F
 
     def solve_hcs(self, u, zeta, x, zeta_unit, max_iter=30):
-        """Newton's method from (u, zeta) (least-squares steps: the system has more rows than
-        unknowns); stops when the relative change is below :data:`HCS_TOLERANCE`. The
-        linearization at the solution is kept for :meth:`hcs_x_derivative`."""
+        """Newton's method from (u, zeta) (square steps, :func:`_solve_consistent`: the system
+        has more rows than unknowns); stops when the relative change is below
+        :data:`HCS_TOLERANCE`. The residual is quadratic in (u, zeta), so after the last step
+        s it is R + J s to O(|s|^2) (below 1e-24 relative), and the linearization before that
+        step is kept for :meth:`hcs_x_derivative` (it differs from the one at the solution by
+        O(|s|) < 1e-12 relative): the solution is not linearized again."""
         K0 = self.bases[0].size
         converged = False
         it = 0
         R, J, F = self.hcs_linearization(u, zeta, x)
-        blocks = self.tracer_blocks(x, "hcs")
+        plan = self.hcs_plan(x)
         while it < max_iter:
             it += 1
-            step = _solve_consistent(J, -R, self.hcs_dependent_rows, _size(u, zeta), blocks)
+            step = _solve_consistent(J, -R, plan, _size(u, zeta))
             u = (u[0] + step[:K0], u[1] + step[K0:-1])
             zeta = zeta + step[-1]
             change = max(abs(step[-1]) / zeta_unit,
                          np.max(np.abs(step[:K0])) / np.max(np.abs(u[0])),
                          np.max(np.abs(step[K0:-1])) / np.max(np.abs(u[1])))
+            if np.isfinite(change) and change < HCS_TOLERANCE:
+                converged = True
+                R = R + J @ step
+                break
             R, J, F = self.hcs_linearization(u, zeta, x)
             if not np.isfinite(change):
-                break
-            if change < HCS_TOLERANCE:
-                converged = True
                 break
         self._at_solution = (u, zeta, J, F)
         return u, zeta, it, float(np.max(np.abs(R))), converged
@@ -413,8 +427,7 @@ class _Operators:
         # every pair: the linearization left out those with x_j = 0)
         F = self._contractions(u, (1.0, 1.0), F)
         dR = self._residual(F, u, zeta, (1.0, 0.0)) - self._residual(F, u, zeta, (0.0, 1.0))
-        dz = _solve_consistent(J, -dR, self.hcs_dependent_rows, _size(u, zeta),
-                               self.tracer_blocks(x, "hcs"))
+        dz = _solve_consistent(J, -dR, self.hcs_plan(x), _size(u, zeta))
         K0 = self.bases[0].size
         return (dz[:K0], dz[K0:-1]), float(dz[-1])
 
@@ -511,10 +524,10 @@ class _Operators:
         return M, y, a_system, gram
 
 
-def _solve_consistent(M, y, drop, size=0.0, first=None):
+def _solve_consistent(M, y, plan: _SquarePlan, size=0.0):
     """Solution of a consistent system M z = y with more rows than unknowns (the
-    constraints): the square system without the rows ``drop`` (one per dependency of the
-    rows: a conservation law of the collisions), by LU (LAPACK gesv).
+    constraints): the square system without the rows ``plan.drop`` (one per dependency of
+    the rows: a conservation law of the collisions), by LU (LAPACK gesv; :class:`_SquarePlan`).
 
     The dropped rows are checked. The conservation laws hold in the tables only to their
     quadrature (momentum to 1e-7 relative, docs/converged.md) and up to what leaves the speed
@@ -526,43 +539,59 @@ def _solve_consistent(M, y, drop, size=0.0, first=None):
     returned instead (LAPACK's gelsy, complete orthogonal factorization with column
     pivoting). The square solve is 3-5 times faster than gelsy on these systems (a cached
     point of benchmarks/converged.py spent a quarter of its time in gelsy); the two agree to
-    a few 1e-10 in the coefficients (tests/theory/test_converged.py). ``first``: (row mask,
-    column mask) of a block that may be solved first (:func:`_square_solve`)."""
-    keep = np.ones(M.shape[0], dtype=bool)
-    keep[list(drop)] = False
-    z, info = _square_solve(M[keep], y[keep], None if first is None
-                            else (first[0][keep], first[1]))
+    a few 1e-10 in the coefficients (tests/theory/test_converged.py)."""
+    z, info = plan.solve(M, y)
     if info == 0 and np.all(np.isfinite(z)):
-        rest = M[~keep]
+        rest, y_rest = M[plan.drop], y[plan.drop]
         scale = (np.sqrt(np.einsum("ij,ij->i", rest, rest)) * max(np.max(np.abs(z)), size)
-                 + np.abs(y[~keep]))
-        if np.all(np.abs(rest @ z - y[~keep]) <= _DEPENDENCY_TOLERANCE * scale):
+                 + np.abs(y_rest))
+        if np.all(np.abs(rest @ z - y_rest) <= _DEPENDENCY_TOLERANCE * scale):
             return z
     return scipy.linalg.lstsq(M, y, lapack_driver="gelsy", check_finite=False)[0]
 
 
-def _square_solve(A, b, first=None) -> tuple[np.ndarray, int]:
-    """(z, LAPACK info) of the square system A z = b by LU. ``first`` = (row mask, column
-    mask): where the rows of the mask involve only the columns of the mask (exactly zero
-    elsewhere: a tracer's unknowns enter none of the other species' equations), those rows
-    are solved first for those columns and the rest after, two LU factorizations of the
-    halves, a quarter of the work of one of the whole for equal halves."""
-    if first is not None:
-        r1, r2 = np.flatnonzero(first[0]), np.flatnonzero(~first[0])
-        c1, c2 = np.flatnonzero(first[1]), np.flatnonzero(~first[1])
-        k = r1.size
-        if k == c1.size:
-            P = A[np.ix_(np.concatenate([r1, r2]), np.concatenate([c1, c2]))]  # blocks first
-            if not np.any(P[:k, k:]):
-                z = np.empty(A.shape[1])
-                _, _, z1, info = _gesv(P[:k, :k], b[r1], overwrite_a=True)
+class _SquarePlan:
+    """How a system of ``shape`` is solved square: the rows ``drop`` left out, and, with
+    ``first`` = (row mask, column mask) over the whole system, a block whose rows may involve
+    only its own columns (a tracer's unknowns enter none of the other species' equations).
+    Where that block's other entries are exactly zero it is solved first and the rest after:
+    two LU factorizations of the halves, a quarter of the work of one of the whole for equal
+    halves. Built once per system and reused (Newton's steps), so that a solve is one
+    gather of the matrix and one or two LAPACK calls."""
+
+    __slots__ = ("drop", "kept", "rows", "cols", "inverse", "k")
+
+    def __init__(self, shape: tuple[int, int], drop, first=None):
+        keep = np.ones(shape[0], dtype=bool)
+        keep[list(drop)] = False
+        self.drop = np.asarray(drop, dtype=np.intp)
+        kept = np.flatnonzero(keep)
+        self.kept = self.rows = kept
+        self.cols, self.inverse, self.k = None, None, 0
+        if first is not None:
+            r1, r2 = kept[first[0][kept]], kept[~first[0][kept]]
+            c1, c2 = np.flatnonzero(first[1]), np.flatnonzero(~first[1])
+            if r1.size == c1.size and 0 < r1.size < kept.size:
+                self.rows = np.concatenate([r1, r2])
+                self.cols = np.concatenate([c1, c2])
+                self.inverse = np.argsort(self.cols)
+                self.k = r1.size
+
+    def solve(self, M, y) -> tuple[np.ndarray, int]:
+        """(z, LAPACK info) of the square system M[rows] z = y[rows]."""
+        A, b = M[self.rows], y[self.rows]
+        k = self.k
+        if k:
+            A = A[:, self.cols]  # the block first, in rows and columns
+            if not np.any(A[:k, k:]):
+                _, _, z1, info = _gesv(A[:k, :k], b[:k], overwrite_a=True)
                 if info != 0:
-                    return z, info
-                _, _, z2, info = _gesv(P[k:, k:], b[r2] - P[k:, :k] @ z1, overwrite_a=True)
-                z[c1], z[c2] = z1, z2
-                return z, info
-    _, _, z, info = _gesv(A, b, overwrite_a=True, overwrite_b=False)
-    return z, info
+                    return z1, info
+                _, _, z2, info = _gesv(A[k:, k:], b[k:] - A[k:, :k] @ z1, overwrite_a=True)
+                return np.concatenate([z1, z2])[self.inverse], info
+            A, b = M[self.kept], y[self.kept]  # not closed: the whole system
+        _, _, z, info = _gesv(A, b, overwrite_a=True, overwrite_b=False)
+        return z, info
 
 
 #: largest residual of a dropped row, relative (:func:`_solve_consistent`)
@@ -575,12 +604,12 @@ def _size(u, zeta) -> float:
     return max(float(np.max(np.abs(u[0]))), float(np.max(np.abs(u[1]))), abs(float(zeta)))
 
 
-def _lstsq(M, y, drop, first=None):
+def _lstsq(M, y, plan: _SquarePlan):
     """Solution of a consistent system (rows normalized; :func:`_solve_consistent`) and its
     relative residual."""
     rs = np.linalg.norm(M, axis=1)
     rs[rs == 0] = 1.0
-    z = _solve_consistent(M / rs[:, None], y / rs, drop, first=first)
+    z = _solve_consistent(M / rs[:, None], y / rs, plan)
     scale = max(float(np.max(np.abs(y / rs))), 1e-300)
     return z, float(np.max(np.abs((M @ z - y) / rs))) / scale
 
@@ -778,10 +807,10 @@ def _solve_on_grid(geom, nu, gamma_m, zeta_m, cutoffs, level,
     M, y, a_system, gram = ops.diffusion_systems(u, du, zeta, dzeta, x)
     n = gram.shape[0]
     drop = ops.diffusion_dependent_rows(x)
-    z_bc, res_bc = _lstsq(M, y, drop, ops.tracer_blocks(x, "bc"))
+    z_bc, res_bc = _lstsq(M, y, _SquarePlan(M.shape, drop, ops.tracer_blocks(x, "bc")))
     yb, yc = z_bc[:n], z_bc[n:]
     Ma, ya = a_system(yb, yc)
-    za, res_a = _lstsq(Ma, ya, drop[:1], ops.tracer_blocks(x, "a"))
+    za, res_a = _lstsq(Ma, ya, _SquarePlan(Ma.shape, drop[:1], ops.tracer_blocks(x, "a")))
     x1, x2 = x
     K0 = bases[0].size
 
