@@ -267,7 +267,6 @@ class _Operators:
                     w0, w1 = table_factors(bases[i].scale, d, w)
                     self.tables[a, b] = (_Table(t.t0, w0), _Table(t.t1a, w1),
                                          _Table(t.t1b, w1))
-        self._hcs_plan: _SquarePlan | None = None
         self.one = []
         for b in bases:
             v, wv = b.nodes
@@ -281,62 +280,14 @@ class _Operators:
                 vderiv1=s_d2 * unit["vderiv1"]))
 
     # ---------------------------------------------------------------- HCS
-    @property
-    def hcs_dependent_rows(self) -> tuple[int, int]:
-        """Rows of the HCS system dropped in its square solve (:func:`_solve_consistent`):
-        the last weak-form row of each species (the tail B-spline's), which the others and
-        the normalization of phi_i imply (the B-splines sum to 1, and the collisions conserve
-        the number of each species: the sum of a species' rows vanishes)."""
+    def plan(self, system: str, x) -> _SquarePlan:
+        """The square solve of a system (:func:`_square_plan`): "hcs" (Newton's steps and
+        the x_1-derivative), "bc" or "a"."""
         K0, K1 = self.bases[0].size, self.bases[1].size
-        return (K0 - 1, K0 + K1 - 1)
-
-    def diffusion_dependent_rows(self, x) -> tuple[int, int]:
-        """Rows of the (B, C) system dropped in its square solve, one per family (the A
-        system drops the first of them): the last weak-form row (the tail B-spline's) of
-        the species with the larger m_i x_i, which the others and the constraint
-        j_1 = -j_2 imply (the collisions conserve the total momentum, in which the rows of
-        species i weigh in proportion to m_i x_i, so that at x_i = 0 only the other
-        species' rows are dependent). The first row would do in exact arithmetic, but the
-        square system without it is ill-conditioned (condition 1e10 against 2e5 at
-        x_1 = 1/2, m_1/m_2 = 2, elastic: residuals of 2e-7 instead of 1e-11)."""
         m = self.geom.mass
-        K0, K1 = self.bases[0].size, self.bases[1].size
-        row = K0 - 1 if m[0] * x[0] >= m[1] * x[1] else K0 + K1 - 1
-        return (row, K0 + K1 + row)
-
-    def hcs_plan(self, x) -> _SquarePlan:
-        """The square solve of the HCS system (kept: Newton's steps and the x_1-derivative
-        share it)."""
-        if self._hcs_plan is None:
-            n = self.bases[0].size + self.bases[1].size
-            self._hcs_plan = _SquarePlan((n + 3, n + 1), self.hcs_dependent_rows,
-                                         self.tracer_blocks(x, "hcs"))
-        return self._hcs_plan
-
-    def tracer_blocks(self, x, system: str):
-        """(row mask, column mask) of a block of equations that involves only its own
-        unknowns where one species is a tracer (x_i = 0), to be solved first
-        (:class:`_SquarePlan`), or None for a mixture. ``system``:
-
-        - "hcs" (rows: the weak forms of both species, the two normalizations, the energy;
-          columns: phi_1, phi_2, zeta) and "bc" (the two families, then their constraint
-          rows): the other species' rows and unknowns, as the tracer's unknowns enter its
-          rows with the factor x_i;
-        - "a" (one family and its constraint row): the tracer's rows and unknowns, as the
-          other species enters them with the factor x_i (M_i X_j = -x_i J_ij[phi_i, X_j])."""
-        if x[0] and x[1]:
-            return None
-        h = 0 if x[0] else 1  # the other species: the host
-        K = (self.bases[0].size, self.bases[1].size)
-        n = K[0] + K[1]
-        host = np.zeros(n, dtype=bool)
-        host[(0, K[0])[h]:(0, K[0])[h] + K[h]] = True
-        if system == "hcs":
-            rows = np.concatenate([host, [h == 0, h == 1, True]])
-            return rows, np.concatenate([host, [True]])
-        if system == "bc":
-            return np.concatenate([host, host, [True, True]]), np.concatenate([host, host])
-        return np.concatenate([~host, [False]]), ~host
+        tracer = None if (x[0] and x[1]) else (0 if not x[0] else 1)
+        heavier = 0 if m[0] * x[0] >= m[1] * x[1] else 1
+        return _square_plan(system, K0, K1, heavier, tracer)
 
     def _contractions(self, u, x, F=None):
         """F_ij = T0_ij contracted with phi_i on its first slot, a (k, b) matrix per ordered
@@ -397,7 +348,7 @@ class _Operators:
         converged = False
         it = 0
         R, J, F = self.hcs_linearization(u, zeta, x)
-        plan = self.hcs_plan(x)
+        plan = self.plan("hcs", x)
         while it < max_iter:
             it += 1
             step = _solve_consistent(J, -R, plan, _size(u, zeta))
@@ -427,7 +378,7 @@ class _Operators:
         # every pair: the linearization left out those with x_j = 0)
         F = self._contractions(u, (1.0, 1.0), F)
         dR = self._residual(F, u, zeta, (1.0, 0.0)) - self._residual(F, u, zeta, (0.0, 1.0))
-        dz = _solve_consistent(J, -dR, self.hcs_plan(x), _size(u, zeta))
+        dz = _solve_consistent(J, -dR, self.plan("hcs", x), _size(u, zeta))
         K0 = self.bases[0].size
         return (dz[:K0], dz[K0:-1]), float(dz[-1])
 
@@ -576,6 +527,9 @@ class _SquarePlan:
                 self.cols = np.concatenate([c1, c2])
                 self.inverse = np.argsort(self.cols)
                 self.k = r1.size
+        for a in (self.drop, self.kept, self.rows, self.cols, self.inverse):
+            if a is not None:
+                a.flags.writeable = False  # plans are shared (_square_plan)
 
     def solve(self, M, y) -> tuple[np.ndarray, int]:
         """(z, LAPACK info) of the square system M[rows] z = y[rows]."""
@@ -592,6 +546,50 @@ class _SquarePlan:
             A, b = M[self.kept], y[self.kept]  # not closed: the whole system
         _, _, z, info = _gesv(A, b, overwrite_a=True, overwrite_b=False)
         return z, info
+
+
+@lru_cache(maxsize=512)
+def _square_plan(system: str, K0: int, K1: int, heavier: int,
+                 tracer: int | None) -> _SquarePlan:
+    """The square solve of a system of the solver with bases of K0 and K1 B-splines (kept,
+    as the same sizes recur from solve to solve). ``system``:
+
+    - "hcs" (rows: the weak forms of both species, the two normalizations, the energy;
+      columns: phi_1, phi_2, zeta). Dropped: the last weak-form row (the tail B-spline's)
+      of each species, which the others and the normalization of phi_i imply (the
+      B-splines sum to 1, and the collisions conserve the number of each species: the sum
+      of a species' rows vanishes).
+    - "bc" (the B and C families, then their constraint rows) and "a" (one family and its
+      constraint row). Dropped: one row per family, the last weak-form row of the species
+      ``heavier`` (the larger m_i x_i), which the others and the constraint j_1 = -j_2
+      imply (the collisions conserve the total momentum, in which the rows of species i
+      weigh in proportion to m_i x_i: at x_i = 0 only the other species' rows are
+      dependent). The first row would do in exact arithmetic, but the square system
+      without it is ill-conditioned (condition 1e10 against 2e5 at x_1 = 1/2,
+      m_1/m_2 = 2, elastic: residuals of 2e-7 instead of 1e-11).
+
+    Where species ``tracer`` has x_i = 0, the block of equations that involves only its
+    own unknowns is solved first: for "hcs" and "bc" the other species' rows and unknowns
+    (the tracer's unknowns enter them with the factor x_i), for "a" the tracer's (the other
+    species enters them with that factor: M_i X_j = -x_i J_ij[phi_i, X_j])."""
+    n = K0 + K1
+    last = (K0 - 1, n - 1)
+    first = None
+    if tracer is not None:
+        h = 1 - tracer  # the other species: the host
+        host = np.zeros(n, dtype=bool)
+        host[(0, K0)[h]:(0, K0)[h] + (K0, K1)[h]] = True
+        first = {"hcs": (np.concatenate([host, [h == 0, h == 1, True]]),
+                         np.concatenate([host, [True]])),
+                 "bc": (np.concatenate([host, host, [True, True]]),
+                        np.concatenate([host, host])),
+                 "a": (np.concatenate([~host, [False]]), ~host)}[system]
+    if system == "hcs":
+        return _SquarePlan((n + 3, n + 1), last, first)
+    row = last[heavier]
+    if system == "bc":
+        return _SquarePlan((2 * n + 2, 2 * n), (row, n + row), first)
+    return _SquarePlan((n + 1, n), (row,), first)
 
 
 #: largest residual of a dropped row, relative (:func:`_solve_consistent`)
@@ -806,11 +804,10 @@ def _solve_on_grid(geom, nu, gamma_m, zeta_m, cutoffs, level,
     du, dzeta = ops.hcs_x_derivative(u, zeta, x)
     M, y, a_system, gram = ops.diffusion_systems(u, du, zeta, dzeta, x)
     n = gram.shape[0]
-    drop = ops.diffusion_dependent_rows(x)
-    z_bc, res_bc = _lstsq(M, y, _SquarePlan(M.shape, drop, ops.tracer_blocks(x, "bc")))
+    z_bc, res_bc = _lstsq(M, y, ops.plan("bc", x))
     yb, yc = z_bc[:n], z_bc[n:]
     Ma, ya = a_system(yb, yc)
-    za, res_a = _lstsq(Ma, ya, _SquarePlan(Ma.shape, drop[:1], ops.tracer_blocks(x, "a")))
+    za, res_a = _lstsq(Ma, ya, ops.plan("a", x))
     x1, x2 = x
     K0 = bases[0].size
 
