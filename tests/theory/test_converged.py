@@ -333,7 +333,7 @@ def test_one_particle_matrices_from_the_unit_scale_grid_equal_the_direct_ones():
 
     for d, scale in ((2, 0.37), (3, 1.9)):
         b = SpeedBasis(d, scale, 9.75, 39, 4)
-        unit = C._unit_one_particle(d, 9.75, 39, 4)
+        unit = C._unit_one_particle(b.unit)
         v, wv = b.nodes
         E, Ed = b.at_nodes
         wV = sphere_area(d) * wv
@@ -349,3 +349,21 @@ def test_one_particle_matrices_from_the_unit_scale_grid_equal_the_direct_ones():
         gram = E.T @ (wv[:, None] * E)
         np.testing.assert_allclose(b.fit_values(f), np.linalg.solve(gram, E.T @ (wv * f)),
                                    rtol=1e-10, atol=1e-13)
+
+
+def test_refit_onto_a_wider_range_reuses_the_values_at_the_shared_nodes():
+    """converged._refit: onto the next speed range (the same knots, more of them) it takes
+    the old values at the shared nodes; onto an unrelated grid it evaluates the old
+    function; both give the L2 fit of the old function, zero beyond its range."""
+    from granmix.quadrature.speed_grid import SpeedBasis
+    from granmix.theory import converged as C
+
+    old = SpeedBasis(3, 0.8, 6.5, 26, 4)
+    coef = old.fit(lambda v: np.exp(-(v / 0.8) ** 2))
+    wider = SpeedBasis(3, 0.8, 9.75, 39, 4)
+    other = SpeedBasis(3, 0.9, 9.0, 40, 4)
+    for new in (wider, other):
+        direct = new.fit(lambda v: old.design(np.minimum(v, old.v_max)) @ coef
+                         * (v <= old.v_max))
+        np.testing.assert_allclose(C._refit(old, coef, new), direct, rtol=0,
+                                   atol=1e-12 * np.max(np.abs(direct)))

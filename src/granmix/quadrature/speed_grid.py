@@ -38,7 +38,7 @@ from scipy.linalg import cho_factor, cho_solve
 from . import _speed_kernels
 from .engine import sphere_area
 
-__all__ = ["Resolution", "SpeedBasis", "CollisionTables", "collision_tables",
+__all__ = ["Resolution", "SpeedBasis", "unit_basis", "CollisionTables", "collision_tables",
            "pair_collision_tables", "reduced_pair_tables", "cached_tables", "scaled_tables",
            "table_key", "table_factors", "piece_coefficients", "TABLE_CACHE_BYTES",
            "clear_table_cache", "table_cache_info"]
@@ -160,19 +160,32 @@ class SpeedBasis:
         out[inside] = np.nan_to_num(vals)
         return _merge_first_two(out, 1)
 
+    @property
+    def unit(self) -> SpeedBasis:
+        """The same grid at unit scale (:func:`unit_basis`: one object per range and size,
+        whose cached values every basis of that range and size reuses)."""
+        if self.scale == 1.0:
+            return self
+        return unit_basis(self.dimension, float(self.c_max), self.intervals, self.outer)
+
     @cached_property
     def at_nodes(self) -> tuple[np.ndarray, np.ndarray]:
         """B_a(v_p) and B_a'(v_p) at the outer nodes (dense, read-only): those of the same
-        grid at unit scale (:func:`_unit_values_at_nodes`, computed once per range and size),
-        the slopes divided by ``scale``. They equal :meth:`design` to rounding (tested): the
-        B-splines of uniform knots depend on v/scale only."""
+        grid at unit scale (:attr:`unit`), the slopes divided by ``scale``. They equal
+        :meth:`design` to rounding (tested): the B-splines of uniform knots depend on
+        v/scale only."""
         if self.scale == 1.0:
             return _values_at_nodes(self.nodes[0], self.knots)
-        E, Ed = _unit_values_at_nodes(self.dimension, float(self.c_max), self.intervals,
-                                      self.outer)
+        E, Ed = self.unit.at_nodes
         slope = Ed / self.scale
         slope.flags.writeable = False
         return E, slope
+
+    @cached_property
+    def fit_factor(self):
+        """Cholesky factor of the L2 Gram matrix int B_a B_b v^{d-1} dv."""
+        E, w = self.at_nodes[0], self.nodes[1]
+        return cho_factor(E.T @ (w[:, None] * E))
 
     def integrate(self, values: np.ndarray) -> np.ndarray:
         """int F(V) dV of an isotropic F given at the outer nodes (last axis)."""
@@ -185,11 +198,10 @@ class SpeedBasis:
     def fit_values(self, values: np.ndarray) -> np.ndarray:
         """B-spline coefficients of the L2 projection (weight v^{d-1}) of the function with
         ``values`` at the outer nodes. The Gram matrix int B_a B_b v^{d-1} dv is scale^d times
-        that of the grid at unit scale, whose Cholesky factor is computed once per range and
-        size (:func:`_unit_fit_factor`)."""
+        that of the grid at unit scale (:attr:`unit`), whose Cholesky factor is computed once
+        per range and size."""
         E, w = self.at_nodes[0], self.nodes[1]
-        factor = _unit_fit_factor(self.dimension, float(self.c_max), self.intervals, self.outer)
-        return cho_solve(factor, E.T @ (w * values)) / self.scale ** self.dimension
+        return cho_solve(self.unit.fit_factor, E.T @ (w * values)) / self.scale ** self.dimension
 
 
 @cache
@@ -220,21 +232,13 @@ def _values_at_nodes(v: np.ndarray, t: np.ndarray) -> tuple[np.ndarray, np.ndarr
 
 
 @lru_cache(maxsize=32)
-def _unit_values_at_nodes(dimension: int, c_max: float, intervals: int,
-                          outer: int) -> tuple[np.ndarray, np.ndarray]:
-    """:attr:`SpeedBasis.at_nodes` of the grid at unit scale, kept for the next basis of the
-    same range and size (every solve of the converged solution builds new bases; at most 32
-    are kept, 2 x 0.8 MB each at the largest range of level 0)."""
-    b = SpeedBasis(dimension, 1.0, c_max, intervals, outer)
-    return _values_at_nodes(b.nodes[0], b.knots)
-
-
-@lru_cache(maxsize=32)
-def _unit_fit_factor(dimension: int, c_max: float, intervals: int, outer: int):
-    """Cholesky factor of the L2 Gram matrix (weight v^{d-1}) of the grid at unit scale."""
-    b = SpeedBasis(dimension, 1.0, c_max, intervals, outer)
-    E, w = b.at_nodes[0], b.nodes[1]
-    return cho_factor(E.T @ (w[:, None] * E))
+def unit_basis(dimension: int, c_max: float, intervals: int, outer: int) -> SpeedBasis:
+    """The basis of a range and size at unit scale, one object kept per grid so that its
+    cached values (:attr:`SpeedBasis.at_nodes`, :attr:`SpeedBasis.fit_factor`, and the
+    converged solution's one-particle matrices) serve every basis of that range and size:
+    each solve of the converged solution builds new bases, at scales that change from point
+    to point. At most 32 are kept, about 2 MB each at the largest range of level 0."""
+    return SpeedBasis(dimension, 1.0, c_max, intervals, outer)
 
 
 @dataclass(frozen=True)

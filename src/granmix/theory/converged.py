@@ -204,13 +204,14 @@ class _Table:
 
 
 @lru_cache(maxsize=32)
-def _unit_one_particle(d: int, c_max: float, intervals: int, outer: int) -> dict:
-    """The one-particle matrices of a basis at unit scale (read-only), kept for the next
-    basis of the same range and size; a basis of scale s has them times s^d (mass, drift)
-    or s^(d+2) (energy, gram1, vderiv1), as v = s c, dV = s^d dC and B_a'(v) = B_a'(c)/s."""
-    b = SpeedBasis(d, 1.0, c_max, intervals, outer)
-    v, wv = b.nodes
-    E, Ed = b.at_nodes
+def _unit_one_particle(unit: SpeedBasis) -> dict:
+    """The one-particle matrices of a basis at unit scale (:attr:`SpeedBasis.unit`;
+    read-only), kept for the next basis of the same range and size; a basis of scale s has
+    them times s^d (mass, drift) or s^(d+2) (energy, gram1, vderiv1), as v = s c,
+    dV = s^d dC and B_a'(v) = B_a'(c)/s."""
+    d = unit.dimension
+    v, wv = unit.nodes
+    E, Ed = unit.at_nodes
     wV = sphere_area(d) * wv  # dV weights
     out = dict(
         mass=E.T @ wV,                                    # int B_a dV
@@ -271,7 +272,7 @@ class _Operators:
         for b in bases:
             v, wv = b.nodes
             E, Ed = b.at_nodes
-            unit = _unit_one_particle(d, float(b.c_max), b.intervals, b.outer)
+            unit = _unit_one_particle(b.unit)
             s_d, s_d2 = b.scale ** d, b.scale ** (d + 2)
             self.one.append(dict(
                 v=v, wV=sphere_area(d) * wv, E=E, Ed=Ed,  # wV: the dV weights
