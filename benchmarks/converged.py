@@ -24,10 +24,11 @@ Issue 13 sets the goal of <= 20 ms per point on one core with cached tables. BLA
 to one thread here (``OPENBLAS_NUM_THREADS`` etc. = 1 unless set): on a loaded machine its
 threads make the small dense solves 10-100 times slower.
 
-Measured on the 2-core VM (docs/converged.md, section Speed, has the output): with cached
-tables the points take 11-17 ms of CPU, the mu = 5 tracer (three speed ranges, K up to 74,
-and an unstable (B, C) family, so three eigenvalue problems) 26-33 ms. A new point takes
-0.7-6 s, 96-100 % of it waiting for the table kernel. The cache repeats only exactly equal
+Measured on the idle 2-core VM (docs/converged.md, section Speed, has the output): with
+cached tables the points take 9-14 ms of CPU, the mu = 5 tracer (three speed ranges, K up
+to 74, and an unstable (B, C) family, so three eigenvalue problems) 19 ms, and 20.5-25 ms
+when the VM was about 15 % slower. A new point takes 0.6-5 s, 96-100 % of it waiting for
+the table kernel. The cache repeats only exactly equal
 tables (like-species tables at the same alpha_ii and speed range, self-diffusion), so a
 phase diagram of new points is still far from the goal.
 
