@@ -401,7 +401,7 @@ class _Operators:
                 terms.append(x[j] * t_ij[1].second(u[j]))
             diag[i] = -sum(terms[1:], terms[0])
             # M_i X_j = -x_i J_ij[phi_i, X_j], (3.10); scaled: X_j = x_j Y_j, row over x_i
-            gain = t_ij[2].first(u[i]) if (x[i] or x[j]) else None
+            gain = t_ij[2].first(u[i])  # x_i + x_j = 1: one of the two uses it
             for out, factor in ((off_a, x[i]), (off_bc, x[j])):
                 out[i] = -factor * gain if factor else np.zeros((self.bases[i].size,
                                                                  self.bases[j].size))
@@ -618,7 +618,7 @@ def _eigenvalues(a: np.ndarray, split: int) -> np.ndarray:
     of them). Where one off-diagonal block is exactly zero (a tracer: its rows do not couple
     to the other species, or the other species' rows not to it), the matrix is block
     triangular and its eigenvalues are those of the two diagonal blocks, a quarter of the
-    work for equal blocks (the dense eigenvalue problem was a sixth of a cached point)."""
+    work for equal blocks (the dense eigenvalue problem is a quarter of a cached point)."""
     if not (np.any(a[:split, split:]) and np.any(a[split:, :split])):
         return np.concatenate([np.linalg.eigvals(a[:split, :split]),
                                np.linalg.eigvals(a[split:, split:])])
