@@ -85,7 +85,8 @@ __all__ = ["converged_solution", "ConvergedPoint", "solve_point", "cutoff_change
 #: converged values (granmix.figures.converged_points) are keyed by it. 2: the impact
 #: direction integrated exactly (d = 3), 12 pair-angle nodes at level 0 (were 8, with 9 x 9
 #: impact x azimuth nodes), knots at 1/4 of the thermal speed (were 1/3), and the gelsy
-#: least-squares solves
+#: least-squares solves; the square solves and warm starts that replaced those keep it at 2
+#: (all 411 shipped points within 1e-9 relative or 1e-10 absolute, docs/converged.md)
 SOLVER_VERSION = 2
 
 #: resolution level of :func:`converged_solution` (:meth:`Resolution.level`); level 1
@@ -603,7 +604,7 @@ def _size(u, zeta) -> float:
     return max(float(np.max(np.abs(u[0]))), float(np.max(np.abs(u[1]))), abs(float(zeta)))
 
 
-def _lstsq(M, y, plan: _SquarePlan):
+def _solve_normalized(M, y, plan: _SquarePlan):
     """Solution of a consistent system (rows normalized; :func:`_solve_consistent`) and its
     relative residual."""
     rs = np.linalg.norm(M, axis=1)
@@ -805,10 +806,10 @@ def _solve_on_grid(geom, nu, gamma_m, zeta_m, cutoffs, level,
     du, dzeta = ops.hcs_x_derivative(u, zeta, x)
     M, y, a_system, gram = ops.diffusion_systems(u, du, zeta, dzeta, x)
     n = gram.shape[0]
-    z_bc, res_bc = _lstsq(M, y, ops.plan("bc", x))
+    z_bc, res_bc = _solve_normalized(M, y, ops.plan("bc", x))
     yb, yc = z_bc[:n], z_bc[n:]
     Ma, ya = a_system(yb, yc)
-    za, res_a = _lstsq(Ma, ya, ops.plan("a", x))
+    za, res_a = _solve_normalized(Ma, ya, ops.plan("a", x))
     x1, x2 = x
     K0 = bases[0].size
 
